@@ -200,7 +200,7 @@ def test_trim_rig_brakes_commands(tmp_path):
     ("args", "expected"),
     [
         (["trim", "{basic}"], "canopy.cm0: trim needs the canopy's pitching moment"),
-        (["trim", "{std}", "--brakes-deg", "100"], "brakes_deg = 100.0"),
+        (["trim", "{std}", "--brakes-deg", "100"], "--brakes-deg = 100.0"),
         (["brakes", "{std}", "--steps", "1"], "--steps"),
         (["rig", "{std}", "--cl", "3"], "not reached"),
     ],

@@ -24,8 +24,25 @@ class InputError(RamairError, ValueError):
         self.field = field
         self.value = value
         self.allowed = allowed
-        shown = field if value is None else f"{field} = {value!r}"
+        shown = field if value is None else f"{field} = {shown_value(value)}"
         super().__init__(f"{shown}: {allowed}")
+
+
+def shown_value(value: object) -> str:
+    """A value as the user would have typed it: floats without conversion noise
+    (1000.0, not 1000.0000000000001), long lists and texts shortened."""
+    if isinstance(value, bool):
+        return repr(value)
+    if isinstance(value, float):
+        # 12 significant digits drop the noise of a unit conversion (deg → rad → deg)
+        return repr(float(f"{value:.12g}"))
+    if isinstance(value, list | tuple):
+        items = [shown_value(v) for v in value[:6]]
+        return "[" + ", ".join(items) + (", …]" if len(value) > 6 else "]")
+    if isinstance(value, dict):
+        return "a table" if value else "an empty table"
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "…"
 
 
 class AnalysisError(RamairError):

@@ -22,6 +22,12 @@ from ramair.files import write_atomic
 SEA_LEVEL_DENSITY = 1.225
 #: Standard gravity (m/s²).
 G0 = 9.80665
+#: The envelope of validated input: canopy areas (m²), aspect ratios, masses (kg) and the
+#: rigging angle (deg); outside it a file is refused with the envelope stated.
+MIN_AREA, MAX_AREA = 0.1, 10_000.0
+ASPECT_RATIOS = (0.5, 8.0)
+MAX_MASS = 100_000.0
+MAX_RIGGING_DEG = 45.0
 
 
 def _spec(kind: str, toml: str | None = None, default: Any = MISSING, **extra: Any) -> Any:
@@ -68,6 +74,26 @@ class _Validated:
             if value is not None:
                 self._require(attr, value >= 0, "must be a number >= 0")
 
+    def _at_most(self, limit: float, *attrs: str, unit: str = "") -> None:
+        """The validated envelope: values above `limit` are refused, naming it."""
+        for attr in attrs:
+            value = getattr(self, attr)
+            if value is not None:
+                self._require(
+                    attr,
+                    value <= limit,
+                    f"must be at most {limit:g}{unit} (the envelope ramair's methods cover)",
+                )
+
+    def _unusual(self, attr: str, low: float, high: float, why: str) -> list[str]:
+        """A warning when a value lies outside [low, high], where the methods were checked."""
+        value = getattr(self, attr)
+        if value is None or low <= value <= high:
+            return []
+        f = next(f for f in fields(self) if f.name == attr)
+        shown = _file_value(f, value)
+        return [f"{self._path(_key(f))} = {shown:.6g} is outside {low:g}–{high:g}: {why}"]
+
     def _one_of(self, a: str, b: str, required: bool = True) -> None:
         given = [n for n in (a, b) if getattr(self, n) is not None]
         if len(given) == 2:
@@ -98,6 +124,9 @@ class ProfileDrag(_Validated):
             "stabiliser_steady_cd",
             "stabiliser_flap_factor",
         )
+        self._at_most(1.0, "airfoil", "roughness", "stabiliser_steady_cd")
+        self._at_most(5.0, "inlet_factor", "stabiliser_flap_factor")
+        self._at_most(MAX_AREA, "stabiliser_area", unit=" m²")
 
     def stabiliser_cd(self, area: float) -> float:
         """Pennant and stabiliser drag coefficient referred to canopy area `area` (m²), §3.4."""
@@ -185,6 +214,19 @@ class Canopy(_Validated):
                 self._path("inlet_height"), None, "required (or give canopy.section with an inlet)"
             )
         self._positive("area", "aspect_ratio", "lift_slope_2d")
+        self._at_most(MAX_AREA, "area", unit=" m²")
+        self._require(
+            "area", self.area >= MIN_AREA, f"must be at least {MIN_AREA:g} m² (the envelope)"
+        )
+        self._require(
+            "aspect_ratio",
+            ASPECT_RATIOS[0] <= self.aspect_ratio <= ASPECT_RATIOS[1],
+            f"must be between {ASPECT_RATIOS[0]:g} and {ASPECT_RATIOS[1]:g} (the lifting-line "
+            "and low-aspect-ratio methods of §3.3)",
+        )
+        self._at_most(4 * math.pi, "lift_slope_2d", unit=" /rad")
+        self._at_most(MAX_MASS, "mass", unit=" kg")
+        self._at_most(3.0, "stall_cl")
         self._require(
             "inlet_height", 0.0 <= self.inlet_height < 1.0, "must be a fraction of chord in [0, 1)"
         )
@@ -203,6 +245,15 @@ class Canopy(_Validated):
         )
         if self.cm0 is not None:
             self._require("cm0", abs(self.cm0) < 1.0, "must be between -1 and 1")
+
+    def warnings(self) -> list[str]:
+        """Values inside the envelope but outside what the reference's methods were
+        checked against."""
+        return [
+            *self._unusual("aspect_ratio", 1.5, 4.5, "§3's wing data and checks span A 2–4"),
+            *self._unusual("lift_slope_2d", 5.0, 8.0, "thin-airfoil sections give about 2π /rad"),
+            *self._unusual("area", 5.0, 2000.0, "the reference's canopies are 36–1000 m²"),
+        ]
 
     @property
     def span(self) -> float:
@@ -238,6 +289,15 @@ class LineSet(_Validated):
         self._one_of("length_ratio", "length")
         self._non_negative("count", "diameter")
         self._positive("per_area", "length", "cascade_factor", "drag_coefficient")
+        self._at_most(100_000, "count")
+        self._at_most(100.0, "per_area", unit=" per m²")
+        self._at_most(0.1, "diameter", unit=" m")
+        if self.count != 0:
+            # Without lines the length sets only the arc anhedral, and R → ∞ is the flat
+            # wing of §3 (a limit the tests use); with lines it also sets their drag.
+            self._at_most(1000.0, "length", unit=" m")
+            self._at_most(20.0, "length_ratio")
+        self._at_most(5.0, "cascade_factor", "drag_coefficient")
         if self.length_ratio is not None:
             # The arc-anhedral construction (§4.2) needs the lines to subtend < 180°.
             self._require(
@@ -260,6 +320,16 @@ class Payload(_Validated):
     def __post_init__(self) -> None:
         self._one_of("drag_coefficient", "drag_area", required=False)
         self._non_negative("mass", "drag_coefficient", "drag_area")
+        self._at_most(MAX_MASS, "mass", unit=" kg")
+        self._at_most(10.0, "drag_coefficient")
+        self._at_most(MAX_AREA, "drag_area", unit=" m²")
+        self._require(
+            "lift_coefficient", abs(self.lift_coefficient) <= 5.0, "must be between -5 and 5"
+        )
+
+    def warnings(self) -> list[str]:
+        """Values inside the envelope but unusual."""
+        return self._unusual("mass", 0.0, 25_000.0, "§1's systems carry 225–19,000 kg")
 
 
 @dataclass(frozen=True)
@@ -292,6 +362,7 @@ class Brakes(_Validated):
             "must be between 0 and 360 degrees",
         )
         self._non_negative("full_drag", "stall_shift")
+        self._at_most(2.0, "full_drag", "stall_shift")
         self._require(
             "max", 0.0 < self.max <= math.radians(120.0), "must be between 0 and 120 degrees"
         )
@@ -306,7 +377,9 @@ class Rigging(_Validated):
 
     def __post_init__(self) -> None:
         self._require(
-            "angle", abs(self.angle) < math.radians(45.0), "must be between -45 and 45 degrees"
+            "angle",
+            abs(self.angle) < math.radians(MAX_RIGGING_DEG),
+            f"must be between -{MAX_RIGGING_DEG:g} and {MAX_RIGGING_DEG:g} degrees",
         )
 
 
@@ -331,6 +404,17 @@ class System(_Validated):
                     f"must be > span/(2π) = {self.canopy.span / (2 * math.pi):.2f} m "
                     "(arc of the canopy under 180°)",
                 )
+
+    def warnings(self) -> list[str]:
+        """Values inside the validated envelope but outside what the methods were checked
+        for; the command line prints them on stderr."""
+        out = [*self.canopy.warnings(), *self.payload.warnings()]
+        if self.mass > 0 and not 0.5 <= self.wing_loading <= 50.0:
+            out.append(
+                f"wing loading {self.wing_loading:.3g} kg/m² is outside 0.5–50 kg/m² "
+                "(§5's chart spans 2–24)"
+            )
+        return out
 
     # --- derived geometry -------------------------------------------------------------
     @property

@@ -47,13 +47,15 @@ def test_free_inflation_peaks_higher_than_the_slider():
     [
         (["--speed", "-10", "--altitude", "1000"], "speed = -10.0: must be > 0 m/s"),
         (["--speed", "70", "--altitude", "1000", "--method", "knacke"], "method = 'knacke'"),
-        (["--speed", "70", "--altitude", "1000", "--angle-deg", "120"], "angle_deg"),
+        (["--speed", "70", "--altitude", "1000", "--angle-deg", "120"], "--angle-deg"),
         (["--speed", "70", "--altitude", "1000", "--reefing", "{shrink}"], "stages must grow"),
         (["--speed", "70", "--altitude", "1000", "--reefing", "{early}"], "after deployment"),
         (["--speed", "70", "--altitude", "20", "--reefing", "{slow}"], "reached the ground"),
     ],
 )
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, args, expected):
+    """Bad input exits 2; an opening that cannot finish (the ground comes first) is an
+    analysis without an answer and exits 1 — one line and no file either way."""
     files = {
         "shrink": "[[stages]]\narea_fraction = 0.5\n[[stages]]\narea_fraction = 0.3\n"
         "disreef_time = 2.0\n[[stages]]\narea_fraction = 1.0\ndisreef_time = 4.0\n",
@@ -67,7 +69,7 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, args, expe
     args = [a.format(**{k: tmp_path / f"{k}.toml" for k in files}) for a in args]
     png, csv_file = tmp_path / "o.png", tmp_path / "o.csv"
     result = ramair("inflate", ARS, *args, "--plot", png, "--csv", csv_file)
-    assert result.returncode == 2, result.stderr
+    assert result.returncode == (1 if expected == "reached the ground" else 2), result.stderr
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and expected in lines[0], result.stderr
     assert "Traceback" not in result.stderr and result.stdout == ""

@@ -14,11 +14,12 @@ Trim (§6) and the dynamics (§7) need the parts apart; glide needs only their s
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
 from ramair.errors import NoSolutionError
+from ramair.quantities import Quantity, quantity
 
 
 @dataclass(frozen=True)
@@ -138,6 +139,13 @@ class Polar:
     def L_D(self) -> np.ndarray:
         """Lift-to-drag ratio."""
         return self.CL / self.CD
+
+    COLUMNS: ClassVar[tuple[Quantity, ...]] = (
+        quantity("alpha_deg", "α", "deg", 1),
+        quantity("CL", "CL", "", 4),
+        quantity("CD", "CD", "", 4),
+        quantity("L_D", "L/D", "", 3),
+    )
 
     def to_dict(self) -> dict:
         """Plain lists: `alpha_deg`, `CL`, `CD`, `L_D`, `drag_parts`."""

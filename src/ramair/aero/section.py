@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import ClassVar
 
 import numpy as np
 from numba import njit
@@ -32,6 +33,7 @@ from scipy.linalg import lu_factor, lu_solve
 
 from ramair.aero.airfoils import Airfoil, InletCut, airfoil, inlet_cut, scale_thickness
 from ramair.errors import AnalysisError, InputError
+from ramair.quantities import Quantity, quantity
 from ramair.system import Canopy
 
 #: Angles of attack (deg) over which a0 and α_ZL are fitted.
@@ -317,6 +319,26 @@ class SectionCharacteristics:
     stagnation_s: np.ndarray
     solution: SectionSolution = field(repr=False, compare=False)
 
+    QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
+        quantity("thickness", "maximum thickness t/c", "", 4),
+        quantity("a0", "lift-curve slope a0", "1/rad", 3),
+        quantity("alpha_zero_lift_deg", "zero-lift angle αZL", "deg", 2),
+        quantity("cm0", "Cm about c/4 at zero lift", "", 4),
+        quantity("cm_slope", "dCm/dα about c/4", "1/rad", 4),
+        quantity(
+            "stagnation_travel_0_10_deg.along_surface_percent_chord",
+            "stagnation travel α 0→10°, along surface",
+            "% chord",
+            2,
+        ),
+        quantity(
+            "stagnation_travel_0_10_deg.vertical_percent_chord",
+            "stagnation travel α 0→10°, vertical",
+            "% chord",
+            2,
+        ),
+    )
+
     def stagnation_travel(
         self, alpha_from: float = 0.0, alpha_to: float = np.radians(10.0)
     ) -> dict[str, float]:
@@ -331,6 +353,26 @@ class SectionCharacteristics:
         s0, y0 = at(alpha_from)
         s1, y1 = at(alpha_to)
         return {"along_surface": float(abs(s1 - s0)), "vertical": float(abs(y1 - y0))}
+
+    def records(self) -> list[dict]:
+        """One flat row per angle of the polar (for CSV)."""
+        return [
+            {
+                "alpha_deg": float(a),
+                "CL": float(cl),
+                "Cm": float(cm),
+                "stagnation_x": float(sx),
+                "stagnation_y": float(sy),
+            }
+            for a, cl, cm, sx, sy in zip(
+                np.degrees(self.alpha),
+                self.CL,
+                self.Cm,
+                self.stagnation_x,
+                self.stagnation_y,
+                strict=True,
+            )
+        ]
 
     def to_dict(self) -> dict:
         """Plain numbers, degrees named."""

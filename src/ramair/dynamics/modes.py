@@ -20,6 +20,7 @@ import numpy as np
 from ramair.dynamics.eom import PHI, THETA, P, Q, R, U, V, W
 from ramair.dynamics.equilibrium import trimmed_state
 from ramair.dynamics.model import DynamicsModel
+from ramair.errors import InputError
 
 STATES = (PHI, THETA, U, V, W, P, Q, R)
 LONGITUDINAL = (THETA, U, W, Q)
@@ -138,3 +139,29 @@ def modes(model: DynamicsModel, brake: float = 0.0, altitude: float | None = Non
         )
         named.append(_mode(name, ev))
     return ModesResult(modes=tuple(named), jacobian=J, state=x0, brake=float(brake))
+
+
+#: RK4's stability limit on the negative real axis is |λ|·dt ≈ 2.785 (±2.83 on the imaginary
+#: axis); this margin below it keeps the fastest mode's error small as well as bounded.
+RK4_STABLE = 2.5
+
+
+def stable_time_step(model: DynamicsModel, brake: float = 0.0, altitude: float | None = None):
+    """The largest time step (s) at which the batched RK4 stays stable for `model` gliding
+    at brakes `brake` (rad): RK4_STABLE over the fastest eigenvalue's modulus."""
+    h = model.reference_altitude if altitude is None else altitude
+    x0, _ = trimmed_state(model, brake, h)
+    fastest = float(np.max(np.abs(np.linalg.eigvals(jacobian(model, x0, brake)))))
+    return RK4_STABLE / fastest if fastest > 0 else np.inf
+
+
+def check_time_step(model: DynamicsModel, dt: float, brake: float = 0.0, altitude=None) -> None:
+    """Refuse a time step `dt` (s) too large for RK4 on this system's fastest mode."""
+    limit = stable_time_step(model, brake, altitude)
+    if dt > limit:
+        raise InputError(
+            "dt",
+            dt,
+            f"is too large for this system: its fastest mode needs dt <= {limit:.3g} s "
+            "for the RK4 integration to stay stable",
+        )

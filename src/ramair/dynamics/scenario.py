@@ -29,7 +29,6 @@ how long. Example (examples/scenarios/flare-small.toml):
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -38,6 +37,7 @@ import numpy as np
 from ramair.dynamics.history import COLUMNS
 from ramair.dynamics.inputs import ControlSchedule, Ramp
 from ramair.errors import InputError
+from ramair.files import load_toml
 from ramair.system import System, load_system
 from ramair.wind import Gust, WindProfile, from_meteorological
 
@@ -73,17 +73,65 @@ class Scenario:
     source: str = ""
 
 
-def _num(table: dict, key: str, where: str, default=None, positive=False) -> float:
+#: Limits that keep the largest allowed run to seconds: integration steps per run, rows
+#: recorded, the simulated time (s) and the smallest time step (s).
+MAX_STEPS = 2_000_000
+MAX_RECORDED_ROWS = 200_000
+MAX_DURATION = 7_200.0
+MIN_DT = 1e-4
+#: Speeds a gust or a wind may have, m/s.
+MAX_AIR_SPEED = 100.0
+
+
+def _num(
+    table: dict,
+    key: str,
+    where: str,
+    default=None,
+    positive=False,
+    low: float = -math.inf,
+    high: float = math.inf,
+    unit: str = "",
+) -> float:
+    """A finite number from a file table, within [low, high], named as the file names it."""
     if key not in table:
         if default is None:
             raise InputError(f"{where}{key}", None, "required field is missing")
         return default
     v = table[key]
     if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-        raise InputError(f"{where}{key}", v, "must be a number")
+        raise InputError(f"{where}{key}", v, "must be a finite number")
     if positive and not v > 0:
         raise InputError(f"{where}{key}", v, "must be a number > 0")
+    if not low <= v <= high:
+        raise InputError(f"{where}{key}", v, f"must be between {low:g} and {high:g}{unit}")
     return float(v)
+
+
+def _table(data: dict, key: str, where: str = "") -> dict:
+    value = data.get(key, {})
+    if not isinstance(value, dict):
+        raise InputError(f"{where}{key}", value, f"must be a table ([{key}])")
+    return value
+
+
+def _tables(data: dict, key: str) -> list[dict]:
+    value = data.get(key, [])
+    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+        raise InputError(key, value, f"must be a list of tables ([[{key}]])")
+    return value
+
+
+def _numbers(value, field: str, allowed: str, low: float, high: float) -> np.ndarray:
+    """A list of finite numbers within [low, high] from a file."""
+    if not isinstance(value, list) or not all(
+        isinstance(v, int | float) and not isinstance(v, bool) for v in value
+    ):
+        raise InputError(field, value, allowed)
+    arr = np.array(value, dtype=float)
+    if not np.all(np.isfinite(arr)) or np.any(arr < low) or np.any(arr > high):
+        raise InputError(field, value, f"{allowed}, finite and between {low:g} and {high:g}")
+    return arr
 
 
 def _check_keys(table: dict, allowed: set, where: str) -> None:
@@ -94,86 +142,122 @@ def _check_keys(table: dict, allowed: set, where: str) -> None:
             )
 
 
+def _text(table: dict, key: str, where: str, default: str) -> str:
+    value = table.get(key, default)
+    if not isinstance(value, str):
+        raise InputError(f"{where}{key}", value, "must be a string")
+    return value
+
+
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise InputError("file", str(path), "no such file") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError("file", str(path), f"is not valid TOML ({exc})") from None
+    data = load_toml(path)
     _check_keys(data, TOP_KEYS, "")
     if "system" not in data or not isinstance(data["system"], str):
         raise InputError("system", data.get("system"), "required: the path of a system file")
     system = load_system((path.parent / data["system"]).resolve())
-    altitude = _num(data, "altitude", "", 400.0)
-    duration = _num(data, "duration", "", None, positive=True)
-    dt = _num(data, "dt", "", 0.02, positive=True)
+    altitude = _num(data, "altitude", "", 400.0, low=-1000.0, high=30_000.0, unit=" m")
+    duration = _num(data, "duration", "", None, positive=True, high=MAX_DURATION, unit=" s")
+    dt = _num(data, "dt", "", 0.02, low=MIN_DT, high=10.0, unit=" s")
     every = data.get("record_every", 5)
-    if isinstance(every, bool) or not isinstance(every, int) or every < 1:
+    if isinstance(every, bool) or not isinstance(every, int) or not 1 <= every <= MAX_STEPS:
         raise InputError("record_every", every, "must be a whole number >= 1")
-    init = data.get("initial", {})
+    steps = math.ceil(duration / dt)
+    if steps > MAX_STEPS:
+        raise InputError(
+            "dt", dt, f"gives {steps:,} steps over {duration:g} s; at most {MAX_STEPS:,}"
+        )
+    if steps / every > MAX_RECORDED_ROWS:
+        raise InputError(
+            "record_every",
+            every,
+            f"records {steps // every:,} rows; at most {MAX_RECORDED_ROWS:,} (record less often)",
+        )
+    init = _table(data, "initial")
     _check_keys(init, {"brakes_deg", "heading_deg"}, "initial.")
     ramps = []
-    for i, c in enumerate(data.get("controls", [])):
+    for i, c in enumerate(_tables(data, "controls")):
         where = f"controls[{i}]."
         _check_keys(c, {"start", "duration", "to_deg", "side"}, where)
         ramps.append(
             Ramp(
-                start=_num(c, "start", where),
-                duration=_num(c, "duration", where, 0.0),
-                to=math.radians(_num(c, "to_deg", where)),
-                side=c.get("side", "both"),
+                start=_num(c, "start", where, low=0.0, high=MAX_DURATION, unit=" s"),
+                duration=_num(c, "duration", where, 0.0, low=0.0, high=MAX_DURATION, unit=" s"),
+                to=math.radians(_num(c, "to_deg", where, low=0.0, high=120.0, unit=" deg")),
+                side=_text(c, "side", where, "both"),
             )
         )
-    b0 = math.radians(_num(init, "brakes_deg", "initial.", 0.0))
+    b0 = math.radians(_num(init, "brakes_deg", "initial.", 0.0, low=0.0, high=120.0, unit=" deg"))
     gusts = []
-    for i, g in enumerate(data.get("gusts", [])):
+    for i, g in enumerate(_tables(data, "gusts")):
         where = f"gusts[{i}]."
         _check_keys(g, {"kind", "start", "duration", "velocity", "rise"}, where)
-        vel = g.get("velocity")
-        if not (isinstance(vel, list) and len(vel) == 3):
-            raise InputError(f"{where}velocity", vel, "must be [north, east, down] in m/s")
+        vel = _numbers(
+            g.get("velocity"),
+            f"{where}velocity",
+            "must be [north, east, down] in m/s",
+            -MAX_AIR_SPEED,
+            MAX_AIR_SPEED,
+        )
+        if vel.shape != (3,):
+            raise InputError(
+                f"{where}velocity", g.get("velocity"), "must be [north, east, down] in m/s"
+            )
         gusts.append(
             Gust(
-                start=_num(g, "start", where),
-                duration=_num(g, "duration", where),
+                start=_num(g, "start", where, low=0.0, high=MAX_DURATION, unit=" s"),
+                duration=_num(g, "duration", where, positive=True, high=MAX_DURATION, unit=" s"),
                 velocity=tuple(float(v) for v in vel),
-                kind=g.get("kind", "step"),
-                rise=_num(g, "rise", where, 0.0),
+                kind=_text(g, "kind", where, "step"),
+                rise=_num(g, "rise", where, 0.0, low=0.0, high=MAX_DURATION, unit=" s"),
             )
         )
     outputs = data.get("outputs", list(COLUMNS))
     if not isinstance(outputs, list) or not outputs:
         raise InputError("outputs", outputs, "must be a list of column names")
     for name in outputs:
-        if name not in COLUMNS:
+        if not isinstance(name, str) or name not in COLUMNS:
             raise InputError("outputs", name, f"unknown column; known: {', '.join(COLUMNS)}")
     wind = WindProfile.calm()
     if "wind" in data:
-        w = data["wind"]
+        w = _table(data, "wind")
         _check_keys(w, {"altitude", "speed", "direction_from_deg"}, "wind.")
-        try:
-            h = np.array(w["altitude"], dtype=float)
-            sp = np.array(w["speed"], dtype=float)
-            dr = np.array(w["direction_from_deg"], dtype=float)
-        except (KeyError, TypeError, ValueError):
-            raise InputError(
-                "wind", w, "needs altitude, speed and direction_from_deg lists"
-            ) from None
+        for key in ("altitude", "speed", "direction_from_deg"):
+            if key not in w:
+                raise InputError(
+                    f"wind.{key}",
+                    None,
+                    "required: wind needs altitude, speed and direction_from_deg lists",
+                )
+        h = _numbers(
+            w["altitude"], "wind.altitude", "must be a list of altitudes, m", -1000.0, 30_000.0
+        )
+        sp = _numbers(w["speed"], "wind.speed", "must be a list of speeds, m/s", 0.0, MAX_AIR_SPEED)
+        dr = _numbers(
+            w["direction_from_deg"],
+            "wind.direction_from_deg",
+            "must be a list of directions, deg",
+            -360.0,
+            360.0,
+        )
         if not (h.shape == sp.shape == dr.shape):
-            raise InputError("wind", w, "altitude, speed and direction_from_deg differ in length")
+            raise InputError(
+                "wind", "a table", "altitude, speed and direction_from_deg differ in length"
+            )
         wind = WindProfile(h, from_meteorological(sp, dr))
+    name = data.get("name", path.stem)
+    if not isinstance(name, str):
+        raise InputError("name", name, "must be a string")
     return Scenario(
-        name=str(data.get("name", path.stem)),
+        name=name,
         system=system,
         altitude=altitude,
         duration=duration,
         dt=dt,
         record_every=every,
         initial_brakes=b0,
-        heading=math.radians(_num(init, "heading_deg", "initial.", 0.0)),
+        heading=math.radians(_num(init, "heading_deg", "initial.", 0.0, low=-360.0, high=360.0)),
         controls=ControlSchedule(tuple(ramps), (b0, b0)),
         gusts=tuple(gusts),
         wind=wind,
@@ -187,8 +271,10 @@ def run_scenario(scenario: Scenario):
     from ramair.dynamics.equilibrium import trimmed_state
     from ramair.dynamics.integrate import simulate
     from ramair.dynamics.model import DynamicsModel
+    from ramair.dynamics.modes import check_time_step
 
     model = DynamicsModel.from_system(scenario.system, scenario.altitude)
+    check_time_step(model, scenario.dt, scenario.initial_brakes, scenario.altitude)
     w0 = scenario.wind.at(scenario.altitude)
     x0, _ = trimmed_state(
         model, scenario.initial_brakes, scenario.altitude, scenario.heading, wind=w0

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -18,6 +19,7 @@ from ramair.atmosphere import MAX_ALTITUDE, density
 from ramair.errors import AnalysisError, InputError
 from ramair.inflation import kernel as K
 from ramair.inflation.reefing import Reefing
+from ramair.quantities import Quantity, quantity
 from ramair.system import G0, System
 
 METHODS = {"cf": K.METHOD_CF, "added-mass": K.METHOD_ADDED_MASS}
@@ -62,11 +64,20 @@ class StagePeak:
     time_s: float
     g_load: float
 
+    COLUMNS: ClassVar[tuple[Quantity, ...]] = (
+        quantity("stage", "stage"),
+        quantity("area_fraction", "open fraction", "", 3),
+        quantity("force_kN", "peak force", "kN", 2),
+        quantity("time_s", "at", "s", 3),
+        quantity("g_load", "payload load", "g", 2),
+    )
+
     def to_dict(self) -> dict:
         return {
             "stage": self.stage,
             "area_fraction": self.area_fraction,
             "force_N": self.force_N,
+            "force_kN": self.force_N / 1000.0,
             "time_s": self.time_s,
             "g_load": self.g_load,
         }
@@ -118,6 +129,20 @@ class Opening:
     height_lost: float
     warnings: tuple[str, ...] = ()
     history: OpeningHistory | None = field(default=None, repr=False)
+
+    QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
+        quantity("inflation_factor", "inflation factor (peak / ½ρVs²·CF·S0)", "", 3),
+        quantity("snatch_drag_N", "steady drag at snatch speed", "N", 0),
+        quantity("full_open_time_s", "fully open at", "s", 3),
+        quantity("final_speed", "speed at full open", "m/s", 2),
+        quantity("final_angle_deg", "path angle at full open (below horizontal)", "deg", 1),
+        quantity("height_lost_m", "height lost to full open", "m", 1),
+    )
+
+    @property
+    def weight(self) -> float:
+        """The system's weight, N (the g-loads are forces over it)."""
+        return self.mass * G0
 
     @property
     def peak(self) -> StagePeak:

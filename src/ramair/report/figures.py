@@ -24,7 +24,7 @@ from ramair.inflation import Deployment, inflate, load_reefing
 from ramair.report import plots
 from ramair.steady.design import sweep_area, sweep_aspect_length
 from ramair.steady.glide import wing_loading_chart
-from ramair.steady.trim import brake_sweep, moment_curves
+from ramair.steady.trim import brake_sweep, ground_gamma_deg, moment_curves
 from ramair.system import Canopy, System, load_system
 
 plt = plots.plt
@@ -257,7 +257,7 @@ def _brakes(what: str):
             for k, lab in (("V", "V"), ("u", "u (horizontal)"), ("w", "w (rate of descent)")):
                 ax.plot(d, col(k), label=lab)
         else:
-            ax.plot(d, np.degrees([t.ground_gamma for _, t in rows]), label="over the ground")
+            ax.plot(d, ground_gamma_deg([t for _, t in rows]), label="over the ground")
             ax.plot(d, np.degrees(col("gamma")), "--", label="through the air")
             ax.set_title("10 m/s head wind", fontsize=9)
         ax.legend(fontsize=8)

@@ -12,6 +12,7 @@ import numpy as np
 
 from ramair.aero.section import SectionCharacteristics
 from ramair.files import atomic_path
+from ramair.steady.trim import ground_gamma_deg
 
 
 def save_figure(fig, path: str | Path) -> None:
@@ -133,7 +134,7 @@ def brake_sweep_figure(sweep, title: str = ""):
     ax.set_ylabel("speed (m/s)")
     ax.set_title("Fig 33: flight speeds")
     ax = axes[1, 1]
-    ax.plot(d, np.degrees([t.ground_gamma for _, t in rows]), label="over the ground")
+    ax.plot(d, ground_gamma_deg([t for _, t in rows]), label="over the ground")
     ax.plot(d, np.degrees(col("gamma")), "--", label="through the air")
     hw = rows[0][1].headwind if rows else 0.0
     ax.set_ylabel("glide angle (deg)")

@@ -8,6 +8,7 @@ with arrays of design parameters and solved for α at all points at once.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -16,7 +17,8 @@ from ramair.aero.model import AeroModel, alpha_for_lift
 from ramair.aero.parachute import ParachuteAero
 from ramair.aero.table import system_aero
 from ramair.errors import InputError
-from ramair.steady.glide import ALPHA_SEARCH, DESIGN_CL
+from ramair.quantities import Quantity, quantity
+from ramair.steady.glide import ALPHA_SEARCH, DESIGN_CL, WingLoadingChart, wing_loading_chart
 from ramair.system import System
 
 #: One suspension line per 12 ft² (1.11 m²) of canopy, the basic design of §4.4.
@@ -49,6 +51,12 @@ class DragBreakdown:
     alpha: float  # rad
     contributions: dict[str, float]  # CD by item; they sum to CD
 
+    COLUMNS: ClassVar[tuple[Quantity, ...]] = (
+        quantity("item", "item"),
+        quantity("CD", "CD", "", 4),
+        quantity("percent", "% of total", "", 1),
+    )
+
     @property
     def L_D(self) -> float:
         """Lift-to-drag ratio."""
@@ -58,6 +66,14 @@ class DragBreakdown:
     def fractions(self) -> dict[str, float]:
         """Each item's share of the total drag."""
         return {k: v / self.CD for k, v in self.contributions.items()}
+
+    def records(self) -> list[dict]:
+        """One row per item (CD and its percentage of the total), then the total."""
+        rows = [
+            {"item": k, "CD": v, "percent": 100 * self.fractions[k]}
+            for k, v in self.contributions.items()
+        ]
+        return [*rows, {"item": "total", "CD": self.CD, "percent": 100.0}]
 
     def to_dict(self) -> dict:
         """`CL`, `CD`, `L_D`, `alpha_deg`, `contributions` (name → CD), `fractions`."""
@@ -150,6 +166,13 @@ def sweep_aspect_length(
     _check_cl(CL)
     A = np.asarray(aspect_ratios, dtype=float)
     Rb = np.asarray(length_ratios, dtype=float)
+    for a in (A.min(), A.max()):
+        for r in (Rb.min(), Rb.max()):
+            # the ends of the sweep must each be a valid system (the file's envelope)
+            system.with_changes(
+                canopy={"aspect_ratio": float(a)},
+                lines={"length_ratio": float(r), "length": None},
+            )
     aero = ParachuteAero.from_system(system, aspect_ratio=A[:, None], length_ratio=Rb[None, :])
     return _grid(aero, CL, "aspect_ratio", A, "length_ratio", Rb)
 
@@ -165,6 +188,14 @@ class AreaSweep:
     L_D: np.ndarray
     CD: np.ndarray
     alpha: np.ndarray  # rad
+
+    COLUMNS: ClassVar[tuple[Quantity, ...]] = (
+        quantity("area", "area", "m²", None),
+        quantity("line_count", "lines"),
+        quantity("alpha_deg", "α", "deg", 2),
+        quantity("CD", "CD", "", 4),
+        quantity("L_D", "L/D", "", 3),
+    )
 
     def to_dict(self) -> dict:
         """Plain lists."""
@@ -214,6 +245,9 @@ def sweep_area(
     S = np.asarray(areas, dtype=float)
     scaled = system.with_changes(lines={"count": None, "per_area": lines_per_area})
     h = system.canopy.inlet_height if inlet_height is None else float(inlet_height)
+    for area in (S.min(), S.max()):
+        # the ends of the sweep must each be a valid system (the file's envelope)
+        scaled.with_changes(canopy={"area": float(area), "inlet_height": h})
     aero = ParachuteAero.from_system(scaled, area=S, inlet_height=h)
     alpha = alpha_for_lift(aero, CL, *ALPHA_SEARCH)
     c = aero.coefficients(alpha)
@@ -278,3 +312,17 @@ def maximum_lift_to_drag(
     )
     c = aero.coefficients(res.x)
     return MaximumLD(L_D=float(c.L_D), alpha=float(res.x), CL=float(c.CL))
+
+
+def system_wing_loading_chart(
+    system: System,
+    wing_loading: np.ndarray,
+    L_D: np.ndarray | None = None,
+    CL: float = DESIGN_CL,
+    altitude: float = 0.0,
+) -> WingLoadingChart:
+    """Fig 22 for a system: glide speeds over wing loading (kg/m²) for the given L/D, or
+    for the system's own L/D at the design `CL` (from its drag breakdown) when none given."""
+    if L_D is None:
+        L_D = np.array([drag_breakdown(system, CL).L_D])
+    return wing_loading_chart(wing_loading, L_D, CL, altitude)

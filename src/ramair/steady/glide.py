@@ -13,6 +13,7 @@ w is the rate of descent (positive down).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -20,6 +21,7 @@ from ramair.aero.model import AeroModel, alpha_for_lift
 from ramair.aero.table import system_aero
 from ramair.atmosphere import density
 from ramair.errors import InputError
+from ramair.quantities import Quantity, quantity
 from ramair.system import G0, System
 
 #: Bracket of angle of attack (rad) searched for a requested lift coefficient.
@@ -63,6 +65,19 @@ class GlideResult:
     w: float | np.ndarray
     altitude: float | np.ndarray
     density: float | np.ndarray
+
+    QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
+        quantity("alpha_deg", "angle of attack α", "deg", 2),
+        quantity("CL", "lift coefficient CL", "", 4),
+        quantity("CD", "drag coefficient CD", "", 4),
+        quantity("L_D", "lift-to-drag ratio L/D", "", 3),
+        quantity("gamma_deg", "glide angle γ", "deg", 2),
+        quantity("CT", "tangent coefficient CT", "", 4),
+        quantity("V", "speed on the path V", "m/s", 2),
+        quantity("u", "horizontal speed u", "m/s", 2),
+        quantity("w", "rate of descent w", "m/s", 2),
+        quantity("density", "air density ρ", "kg/m³", 4),
+    )
 
     @property
     def L_D(self) -> float | np.ndarray:
@@ -156,6 +171,20 @@ class WingLoadingChart:
     V: np.ndarray  # m/s, shape (n_loading, n_LD)
     u: np.ndarray
     w: np.ndarray
+
+    def records(self) -> list[dict]:
+        """One flat row per (wing loading, L/D) pair (for CSV)."""
+        return [
+            {
+                "wing_loading": float(m),
+                "L_D": float(l_d),
+                "V": float(self.V[i, j]),
+                "u": float(self.u[i, j]),
+                "w": float(self.w[i, j]),
+            }
+            for i, m in enumerate(self.wing_loading)
+            for j, l_d in enumerate(self.L_D)
+        ]
 
     def to_dict(self) -> dict:
         """Plain lists."""

@@ -14,6 +14,7 @@ tan γ = C_D/C_L. A trim is an α with C_M = 0; it is statically stable where dC
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import ClassVar
 
 import numpy as np
 from scipy.optimize import brentq
@@ -22,12 +23,15 @@ from ramair.aero.model import AeroModel, alpha_for_lift
 from ramair.aero.table import system_aero, with_rigging
 from ramair.atmosphere import density
 from ramair.errors import AnalysisError, InputError, NoSolutionError
+from ramair.quantities import Quantity, quantity
 from ramair.steady.glide import ALPHA_SEARCH, glide_angle, glide_speed
 from ramair.system import System
 
 #: Angles of attack (rad) searched for trim points, and the scan step.
 TRIM_SEARCH = (np.radians(-10.0), np.radians(60.0))
 TRIM_STEP = np.radians(0.25)
+#: Largest head (or tail) wind taken for the glide over the ground, m/s.
+MAX_HEADWIND = 100.0
 #: Rigging angles (rad) searched by `rig_for_cl`.
 RIGGING_SEARCH = (np.radians(-30.0), np.radians(40.0))
 
@@ -165,9 +169,34 @@ class TrimResult:
     other_trims: tuple[dict, ...] = ()
     warnings: tuple[str, ...] = field(default=())
 
+    QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
+        quantity("alpha_deg", "angle of attack α", "deg", 2, "α"),
+        quantity("CL", "lift coefficient CL", "", 4, "CL"),
+        quantity("CD", "drag coefficient CD", "", 4, "CD"),
+        quantity("L_D", "lift-to-drag ratio L/D", "", 3, "L/D"),
+        quantity("gamma_deg", "glide angle γ", "deg", 2, "γ"),
+        quantity("theta_deg", "payload angle θ", "deg", 2, "θ"),
+        quantity("V", "speed on the path V", "m/s", 2, "V"),
+        quantity("u", "horizontal speed u", "m/s", 2, "u"),
+        quantity("w", "rate of descent w", "m/s", 2, "w"),
+        quantity("dCm_dalpha", "static stability dCM/dα", "1/rad", 3, "dCM/dα"),
+        quantity("stall_alpha_deg", "stall angle", "deg", 2, "stall α"),
+    )
+    #: Shown when there is a head wind.
+    HEADWIND_QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
+        quantity("ground_gamma_deg", "glide angle over the ground", "deg", 2, "γ ground"),
+        quantity("ground_speed", "speed over the ground (− : drifting back)", "m/s", 2, "u ground"),
+    )
+    RIGGING: ClassVar[Quantity] = quantity("rigging_deg", "rigging angle μ", "deg", 2, "μ")
+
     @property
     def L_D(self) -> float:
         return self.CL / self.CD
+
+    @property
+    def penetrates(self) -> bool:
+        """The system makes way over the ground into the head wind."""
+        return bool(self.u > self.headwind)
 
     @property
     def stalled(self) -> bool:
@@ -175,9 +204,17 @@ class TrimResult:
         return self.alpha > self.stall_alpha
 
     @property
-    def ground_gamma(self) -> float:
-        """Glide angle over the ground into the head wind, rad (above 90°: drifting back)."""
-        return float(np.arctan2(self.w, self.u - self.headwind))
+    def ground_speed(self) -> float:
+        """Horizontal speed over the ground into the head wind, m/s (negative: drifting back)."""
+        return self.u - self.headwind
+
+    @property
+    def ground_gamma(self) -> float | None:
+        """Glide angle over the ground into the head wind, rad; None when the head wind is at
+        or above the horizontal airspeed (no penetration: the system drifts back)."""
+        if not self.penetrates:
+            return None
+        return float(np.arctan2(self.w, self.ground_speed))
 
     def to_row(self) -> dict:
         """`to_dict` without its lists (other trims, warnings): one flat table row."""
@@ -204,10 +241,22 @@ class TrimResult:
             "altitude": self.altitude,
             "density": self.density,
             "headwind": self.headwind,
-            "ground_gamma_deg": float(np.degrees(self.ground_gamma)),
+            "ground_speed": self.ground_speed,
+            "penetrates": self.penetrates,
+            "ground_gamma_deg": None
+            if self.ground_gamma is None
+            else float(np.degrees(self.ground_gamma)),
             "other_trims": [dict(t) for t in self.other_trims],
             "warnings": list(self.warnings),
         }
+
+
+def ground_gamma_deg(trims) -> np.ndarray:
+    """Glide angles over the ground of trims, deg; NaN (a gap in a plot) where the system
+    does not penetrate the head wind."""
+    return np.array(
+        [np.nan if t.ground_gamma is None else np.degrees(t.ground_gamma) for t in trims]
+    )
 
 
 def _crossings(cm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -246,6 +295,12 @@ def _trim(
     altitude: float,
     headwind: float,
 ) -> TrimResult:
+    if not (np.isfinite(headwind) and abs(headwind) <= MAX_HEADWIND):
+        raise InputError(
+            "headwind",
+            headwind,
+            f"must be a speed between -{MAX_HEADWIND:g} and {MAX_HEADWIND:g} m/s",
+        )
     if not 0.0 <= brake <= system.brakes.max + 1e-12:
         raise InputError(
             "brakes_deg",
@@ -293,6 +348,12 @@ def _trim(
             f"(α {np.degrees(stall):.1f}°): eqs (1)–(7) hold only before the stall, so this is "
             "not a normal glide — increase the rigging angle or reduce the brakes"
         )
+    u = V * np.cos(gamma)
+    if headwind >= u:
+        warnings.append(
+            f"no penetration: the {headwind:g} m/s head wind is at or above the horizontal "
+            f"airspeed ({u:.2f} m/s), so the system drifts back at {headwind - u:.2f} m/s"
+        )
     if len(roots) > 1:
         warnings.append(
             f"{len(roots)} stable trims; the lowest (α {np.degrees(alpha):.1f}°) is reported, "
@@ -308,7 +369,7 @@ def _trim(
         theta=float(b.theta),
         CT=ct,
         V=V,
-        u=V * np.cos(gamma),
+        u=u,
         w=V * np.sin(gamma),
         dCm_dalpha=float(slope),
         stall_alpha=stall,
@@ -368,6 +429,11 @@ class BrakeSweep:
     trims: tuple[TrimResult | None, ...]
     brakes: np.ndarray  # rad
     failures: tuple[str, ...]  # the reason where a trim is None
+
+    COLUMNS: ClassVar[tuple[Quantity, ...]] = (
+        quantity("brakes_deg", "brakes δ", "deg", 0, "δ"),
+        *(q for q in TrimResult.QUANTITIES if q.key not in ("V", "dCm_dalpha", "stall_alpha_deg")),
+    )
 
     def records(self) -> list[dict]:
         """One flat row per deflection (a failed trim gives its reason instead)."""

@@ -16,11 +16,13 @@ divergence (§8.3).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 from ramair.aero.table import system_aero
 from ramair.errors import InputError
+from ramair.quantities import Quantity, quantity
 from ramair.steady.trim import trim
 from ramair.system import G0, System
 
@@ -44,6 +46,17 @@ class TurnResult:
     cn_r: float
     dCD_ddelta: float
     centripetal: float
+
+    QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
+        quantity("turn_rate_deg_s", "turn rate r", "deg/s", 2),
+        quantity("radius_m", "radius", "m", 1),
+        quantity("bank_deg", "bank φ = asin(u r / g)", "deg", 1),
+        quantity("V", "speed V", "m/s", 2),
+        quantity("centripetal_m_s2", "centripetal u r", "m/s²", 2),
+        quantity("Cn_delta", "Cnδ = 3/32 dCD/dδ", "", 4),
+        quantity("Cn_r", "Cnr = −CD/6", "", 4),
+        quantity("spiral_boundary_exceeded", "spiral boundary (u r > 4 m/s²) exceeded"),
+    )
 
     @property
     def spiral_boundary_exceeded(self) -> bool:

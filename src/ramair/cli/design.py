@@ -1,0 +1,403 @@
+"""Design commands: polar, drag breakdown, design sweeps, section, system summary."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ramair.cli.app import app
+from ramair.cli.common import (
+    CsvPath,
+    JsonFlag,
+    SystemFile,
+    check_outputs,
+    command,
+    in_range,
+    parse_values,
+    plot_option,
+    plots,
+    print_json,
+    quantity_table,
+    rows_table,
+    show,
+    title,
+    warn,
+    write_csv,
+)
+from ramair.errors import InputError
+
+#: Angles of attack a polar may cover, deg, and its largest number of points.
+POLAR_ALPHA_DEG = (-90.0, 90.0)
+MAX_POLAR_POINTS = 10_000
+#: Largest number of values on one axis of a design sweep, and of points in an A × R/b grid.
+MAX_SWEEP_VALUES = 1_000
+MAX_GRID_POINTS = 250_000
+
+
+def load(path: Path):
+    """Read a system file and print its warnings (values merely unusual) on stderr."""
+    from ramair.system import load_system
+
+    system = load_system(path)
+    warn(system.warnings())
+    return system
+
+
+@command(app, "polar")
+def polar_cmd(
+    file: SystemFile,
+    alpha_min_deg: Annotated[
+        float, typer.Option(help="First angle of attack, deg (-90 to 90).")
+    ] = -6.0,
+    alpha_max_deg: Annotated[float, typer.Option(help="Last angle of attack, deg.")] = 20.0,
+    alpha_step_deg: Annotated[
+        float,
+        typer.Option(help=f"Step in angle of attack, deg (at most {MAX_POLAR_POINTS:,} points)."),
+    ] = 1.0,
+    wing_alone: Annotated[
+        bool, typer.Option("--wing-alone", help="The wing without lines, store or anhedral (§3).")
+    ] = False,
+    json_out: JsonFlag = False,
+    csv_path: CsvPath = None,
+) -> None:
+    """Lift, drag and L/D against angle of attack: eqs (5)–(7), or (3)–(4) with --wing-alone."""
+    import numpy as np
+
+    from ramair.aero.model import Polar, polar
+    from ramair.aero.parachute import ParachuteAero
+    from ramair.aero.wing import WingAero
+    from ramair.steady.design import maximum_lift_to_drag
+
+    in_range("--alpha-min-deg", alpha_min_deg, *POLAR_ALPHA_DEG, " deg")
+    in_range("--alpha-max-deg", alpha_max_deg, *POLAR_ALPHA_DEG, " deg")
+    if not alpha_step_deg > 0:
+        raise InputError("--alpha-step-deg", alpha_step_deg, "must be > 0")
+    if not alpha_max_deg >= alpha_min_deg:
+        raise InputError("--alpha-max-deg", alpha_max_deg, "must be >= --alpha-min-deg")
+    n = math.floor((alpha_max_deg - alpha_min_deg) / alpha_step_deg + 1e-9) + 1
+    if n > MAX_POLAR_POINTS:
+        raise InputError(
+            "--alpha-step-deg",
+            alpha_step_deg,
+            f"gives {n:,} angles; at most {MAX_POLAR_POINTS:,} (take a larger step)",
+        )
+    check_outputs(csv=csv_path)
+    system = load(file)
+    alpha = np.radians(alpha_min_deg + alpha_step_deg * np.arange(n))
+    model = WingAero.from_canopy(system.canopy) if wing_alone else ParachuteAero.from_system(system)
+    result = polar(model, alpha)
+    best = maximum_lift_to_drag(model)
+    rows = result.records()
+    write_csv(csv_path, rows)
+    if json_out:
+        print_json({**result.to_dict(), "maximum": best.to_dict()})
+    else:
+        show(
+            rows_table(
+                title(system.name, "Wing alone polar" if wing_alone else "System polar"),
+                rows,
+                Polar.COLUMNS,
+            ),
+            f"maximum L/D {best.L_D:.3f} at α {math.degrees(best.alpha):.2f}°, CL {best.CL:.3f} "
+            "(searched over α 0–30°; eqs (1)–(7) have no stall)",
+        )
+
+
+@command(app, "breakdown", options={"cl": "--cl", "CL": "--cl"})
+def breakdown_cmd(
+    file: SystemFile,
+    cl: Annotated[float, typer.Option("--cl", help="Design lift coefficient.")] = 0.5,
+    json_out: JsonFlag = False,
+    csv_path: CsvPath = None,
+) -> None:
+    """Where the drag comes from at a design CL (the tables of §4.5)."""
+    from ramair.steady.design import DragBreakdown, drag_breakdown
+
+    check_outputs(csv=csv_path)
+    system = load(file)
+    result = drag_breakdown(system, cl)
+    rows = result.records()
+    write_csv(csv_path, rows)
+    if json_out:
+        print_json(result.to_dict())
+    else:
+        show(
+            rows_table(
+                title(system.name, f"Drag breakdown at CL {result.CL:g}"),
+                rows,
+                DragBreakdown.COLUMNS,
+                section_before=lambda r: r["item"] == "total",
+            ),
+            f"L/D {result.L_D:.3f} at α {math.degrees(result.alpha):.2f}°",
+        )
+
+
+@command(
+    app,
+    "sweep",
+    options={
+        "cl": "--cl",
+        "CL": "--cl",
+        "altitude": "--altitude",
+        "canopy.inlet_height": "--inlet",
+        "canopy.area": "--area",
+        "canopy.aspect_ratio": "--aspect-ratio",
+        "lines.length_ratio": "--length-ratio",
+        "lines.per_area": "--lines-per-area",
+        "wing_loading": "--wing-loading",
+        "L_D": "--ld",
+    },
+)
+def sweep_cmd(
+    file: SystemFile,
+    aspect_ratio: Annotated[
+        str | None,
+        typer.Option(
+            help="Aspect ratios, e.g. 2:4:5 (with --length-ratio; Figs 16–17).", metavar="LIST"
+        ),
+    ] = None,
+    length_ratio: Annotated[
+        str | None,
+        typer.Option(help="Line length to span ratios R/b, e.g. 0.5:1:6.", metavar="LIST"),
+    ] = None,
+    area: Annotated[
+        str | None,
+        typer.Option(help="Canopy areas in m², e.g. 10:1000:12 (Figs 18–20).", metavar="LIST"),
+    ] = None,
+    inlet: Annotated[
+        float | None,
+        typer.Option(help="Inlet height h/c for --area [default: the file's].", show_default=False),
+    ] = None,
+    lines_per_area: Annotated[
+        float | None,
+        typer.Option(
+            help="Lines per m² for --area (0 to 100) [default: 0.901, one per 1.11 m², §4.4].",
+            show_default=False,
+        ),
+    ] = None,
+    wing_loading: Annotated[
+        str | None,
+        typer.Option(help="Wing loadings in kg/m², e.g. 2:24:12 (Fig 22).", metavar="LIST"),
+    ] = None,
+    ld: Annotated[
+        str | None,
+        typer.Option(
+            "--ld",
+            help="L/D values for --wing-loading [default: the file's at --cl].",
+            metavar="LIST",
+        ),
+    ] = None,
+    cl: Annotated[float, typer.Option("--cl", help="Design lift coefficient.")] = 0.5,
+    altitude: Annotated[float, typer.Option(help="Altitude for --wing-loading, m (ISA).")] = 0.0,
+    json_out: JsonFlag = False,
+    csv_path: CsvPath = None,
+) -> None:
+    """L/D at a design CL over A × R/b, or over area; or glide speeds over wing loading.
+
+    Exactly one of: --aspect-ratio with --length-ratio; --area; --wing-loading. A list is
+    2,2.5,3 or start:stop:count, at most 1,000 values (250,000 points in an A × R/b grid).
+    """
+    n = MAX_SWEEP_VALUES
+    A = parse_values("--aspect-ratio", aspect_ratio, n)
+    Rb = parse_values("--length-ratio", length_ratio, n)
+    S = parse_values("--area", area, n)
+    wl = parse_values("--wing-loading", wing_loading, n)
+    lds = parse_values("--ld", ld, n)
+    per_area = lines_per_area
+    kinds = [
+        k
+        for k, given in (
+            ("grid", A is not None or Rb is not None),
+            ("area", S is not None),
+            ("wing-loading", wl is not None),
+        )
+        if given
+    ]
+    if len(kinds) != 1:
+        raise InputError(
+            "sweep",
+            ", ".join(kinds) or "nothing",
+            "choose one: --aspect-ratio with --length-ratio, --area, or --wing-loading",
+        )
+    if kinds == ["grid"]:
+        if A is None or Rb is None:
+            raise InputError(
+                "--length-ratio" if Rb is None else "--aspect-ratio",
+                None,
+                "an A × R/b sweep needs both --aspect-ratio and --length-ratio",
+            )
+        if A.size * Rb.size > MAX_GRID_POINTS:
+            raise InputError(
+                "--aspect-ratio",
+                aspect_ratio,
+                f"with --length-ratio gives {A.size * Rb.size:,} points; "
+                f"at most {MAX_GRID_POINTS:,}",
+            )
+    check_outputs(csv=csv_path)
+    system = load(file)
+    if kinds == ["grid"]:
+        _sweep_grid(system, A, Rb, cl, json_out, csv_path)
+    elif kinds == ["area"]:
+        _sweep_area(system, S, cl, inlet, _lines_per_area(per_area), json_out, csv_path)
+    else:
+        _sweep_wing_loading(system, wl, lds, cl, altitude, json_out, csv_path)
+
+
+def _lines_per_area(value: float | None) -> float:
+    from ramair.steady.design import LINES_PER_AREA
+
+    if value is None:
+        return LINES_PER_AREA
+    return in_range("--lines-per-area", value, 0.0, 100.0)
+
+
+def _sweep_grid(system, A, Rb, cl, json_out, csv_path) -> None:
+    from rich.table import Table
+
+    from ramair.steady.design import sweep_aspect_length
+
+    grid = sweep_aspect_length(system, A, Rb, cl)
+    write_csv(csv_path, grid.records())
+    if json_out:
+        print_json(grid.to_dict())
+    else:
+        best = grid.best()
+        table = Table(title=title(system.name, f"L/D at CL {cl:g}: A (rows) × R/b (columns)"))
+        table.add_column("A \\ R/b", justify="right")
+        for r in Rb:
+            table.add_column(f"{r:g}", justify="right")
+        for i, a in enumerate(A):
+            table.add_row(f"{a:g}", *(f"{v:.3f}" for v in grid.L_D[i]))
+        show(
+            table,
+            f"best: A {best['aspect_ratio']:g}, R/b {best['length_ratio']:g}, "
+            f"L/D {best['L_D']:.3f}",
+        )
+
+
+def _sweep_area(system, S, cl, inlet, lines_per_area, json_out, csv_path) -> None:
+    from ramair.steady.design import AreaSweep, sweep_area
+
+    sweep = sweep_area(system, S, cl, inlet, lines_per_area)
+    rows = sweep.records()
+    write_csv(csv_path, rows)
+    if json_out:
+        print_json(sweep.to_dict())
+    else:
+        show(
+            rows_table(
+                title(
+                    system.name,
+                    f"L/D at CL {cl:g} against area, inlet {sweep.inlet_height:g}c, "
+                    f"{lines_per_area:.3g} lines/m²",
+                ),
+                rows,
+                AreaSweep.COLUMNS,
+            )
+        )
+
+
+def _sweep_wing_loading(system, wl, lds, cl, altitude, json_out, csv_path) -> None:
+    from rich.table import Table
+
+    from ramair.steady.design import system_wing_loading_chart
+
+    chart = system_wing_loading_chart(system, wl, lds, cl, altitude)
+    write_csv(csv_path, chart.records())
+    if json_out:
+        print_json(chart.to_dict())
+    else:
+        table = Table(title=f"Glide speeds at CL {cl:g}, {altitude:g} m: u / w (m/s)")
+        table.add_column("W/S (kg/m²)", justify="right")
+        for l_d in chart.L_D:
+            table.add_column(f"L/D {l_d:.3g}", justify="right")
+        for i, m in enumerate(chart.wing_loading):
+            table.add_row(
+                f"{m:g}",
+                *(f"{chart.u[i, j]:.1f} / {chart.w[i, j]:.2f}" for j in range(chart.L_D.size)),
+            )
+        show(table)
+
+
+@command(
+    app,
+    "section",
+    options={
+        "canopy.section.airfoil": "NAME",
+        "canopy.section.thickness": "--thickness",
+        "canopy.section.inlet": "--inlet",
+        "canopy.section.cut_angle_deg": "--cut-angle-deg",
+        "canopy.section.panels": "--panels",
+    },
+)
+def section_cmd(
+    name: Annotated[
+        str,
+        typer.Argument(
+            help="Section: clarky, ls417, naca + 4 digits (naca4412), or a .dat file "
+            "(Selig or Lednicer order)."
+        ),
+    ],
+    thickness: Annotated[
+        float | None,
+        typer.Option(help="Scale the ordinates to this maximum thickness t/c (0 to 0.6)."),
+    ] = None,
+    inlet: Annotated[
+        float | None,
+        typer.Option(help="Cut an open nose of this inlet height h/c (0 to 0.5; ram-air)."),
+    ] = None,
+    cut_angle_deg: Annotated[
+        float,
+        typer.Option(
+            help="Inlet cut angle to the chord normal, deg (-60 to 60; +: lower lip aft)."
+        ),
+    ] = 0.0,
+    panels: Annotated[int, typer.Option(help="Number of vortex panels (20 to 2000).")] = 200,
+    plot: Annotated[Path | None, plot_option("CL–α, Cm–α and Cp plots")] = None,
+    json_out: JsonFlag = False,
+    csv_path: CsvPath = None,
+) -> None:
+    """Section a0, αZL and Cm0 by linear-vortex panels, open-nosed with --inlet (§3.2, Fig 4)."""
+    from ramair.aero.section import SectionCharacteristics, named_section
+    from ramair.system import SectionSpec
+
+    # The same limits as a system file's canopy.section.
+    SectionSpec(name, thickness, inlet, math.radians(cut_angle_deg), panels)
+    check_outputs(csv=csv_path, plot=plot)
+    ch = named_section(name, thickness, inlet, math.radians(cut_angle_deg), panels)
+    data = ch.to_dict()
+    if plot is not None:
+        plots().save_figure(plots().section_figure(ch), plot)
+    write_csv(csv_path, ch.records())
+    if json_out:
+        print_json(data)
+    else:
+        show(
+            quantity_table(
+                f"Section {ch.name} — {ch.n_panels} linear-vortex panels",
+                data,
+                SectionCharacteristics.QUANTITIES,
+            ),
+            f"a0 fitted over α {ch.fit_range[0]:g}° to {ch.fit_range[1]:g}°; "
+            "stagnation point of the closed outline",
+        )
+
+
+@command(app, "system")
+def system_cmd(file: SystemFile, json_out: JsonFlag = False) -> None:
+    """Check a system file and show its derived geometry (span, chord, D0, anhedral,
+    loading) and the section data the models will use."""
+    from ramair.aero.summary import SystemSummary, system_summary
+
+    system = load(file)
+    summary = system_summary(system)
+    if json_out:
+        print_json(summary.to_dict())
+        return
+    show(
+        quantity_table(title(system.name, "System"), summary.derived, SystemSummary.QUANTITIES),
+        summary.source_note,
+    )

@@ -1,0 +1,171 @@
+"""Dynamics commands: simulate (a scenario in the 6-DOF), modes (linear modes about trim)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ramair.cli.app import app
+from ramair.cli.common import (
+    JsonFlag,
+    SystemFile,
+    command,
+    output_folder,
+    plots,
+    print_json,
+    show,
+    text_table,
+    title,
+    warn,
+    write_csv,
+)
+from ramair.cli.design import load
+from ramair.errors import AnalysisError, InputError
+
+
+@command(app, "simulate")
+def simulate_cmd(
+    scenario: Annotated[
+        Path, typer.Argument(help="Scenario file (TOML), e.g. examples/scenarios/flare-small.toml")
+    ],
+    out_dir: Annotated[
+        Path,
+        typer.Option(
+            "--out", help="Folder for the time history (CSV) and the plot (PNG); made if missing."
+        ),
+    ] = Path("ramair-out"),
+    keep_partial: Annotated[
+        bool,
+        typer.Option(
+            "--keep-partial",
+            help="When a run diverges, keep its history up to there as NAME.partial.csv "
+            "and .png, for diagnosis (exit status 1 all the same).",
+        ),
+    ] = False,
+    json_out: JsonFlag = False,
+) -> None:
+    """Fly a scenario with the 6-DOF model (§7–8): time history, plot and key figures.
+
+    A scenario runs at most 2,000,000 steps and records at most 200,000 rows; a time step
+    too large for the system's fastest mode is refused before the run. A run that diverges
+    writes nothing (see --keep-partial) and exits with status 1.
+    """
+    import numpy as np
+
+    from ramair.dynamics.history import columns, key_figures
+    from ramair.dynamics.integrate import NOT_FINITE, TUMBLING
+    from ramair.dynamics.scenario import load_scenario, run_scenario
+    from ramair.files import atomic_paths
+
+    output_folder(out_dir)
+    sc = load_scenario(scenario)
+    warn(sc.system.warnings())
+    history = run_scenario(sc)
+    diverged = int(history.status[0]) in (NOT_FINITE, TUMBLING)
+    stem = Path(scenario).stem + (".partial" if diverged else "")
+    csv_file, png_file = out_dir / f"{stem}.csv", out_dir / f"{stem}.png"
+    stopped = (
+        f"the run stopped at t = {history.stopped_at[0]:.2f} s: {history.reason()}"
+        if diverged
+        else ""
+    )
+    if diverged and not keep_partial:
+        raise AnalysisError(f"{stopped}; nothing written (--keep-partial keeps the history)")
+    cols = columns(history)
+    ok = history.valid[0]
+    fig = key_figures(history)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with atomic_paths({"csv": csv_file, "png": png_file}) as tmp:
+        write_csv(
+            tmp["csv"], [{k: float(cols[k][i]) for k in sc.outputs} for i in np.flatnonzero(ok)]
+        )
+        plots().save_figure(
+            plots().time_history_figure({k: v[ok] for k, v in cols.items()}, sc.name),
+            tmp["png"],
+        )
+    data = {"scenario": sc.name, "csv": str(csv_file), "plot": str(png_file), **fig.to_dict()}
+    if diverged:
+        raise AnalysisError(f"{stopped} (partial history kept in {csv_file})")
+    if json_out:
+        print_json(data)
+        return
+    rows = (
+        ("start: u, w", f"{fig.start['u']:.2f}, {fig.start['w']:.2f}", "m/s"),
+        (
+            "start: α, θ, γ",
+            f"{fig.start['alpha_deg']:.1f}, {fig.start['theta_deg']:.1f}, "
+            f"{fig.start['gamma_deg']:.1f}",
+            "deg",
+        ),
+        ("minimum w after the first input", f"{fig.min_w:.2f} at {fig.min_w_time:.2f} s", "m/s"),
+        ("u at minimum w", f"{fig.u_at_min_w:.2f}", "m/s"),
+        ("height lost to minimum w", f"{fig.height_loss_to_min_w:.1f}", "m"),
+        ("largest θ", f"{fig.max_theta_deg:.1f} at {fig.max_theta_time:.2f} s", "deg"),
+        ("smallest θ", f"{fig.min_theta_deg:.1f}", "deg"),
+        ("largest α", f"{fig.max_alpha_deg:.1f}", "deg"),
+        ("end: u, w", f"{fig.end['u']:.2f}, {fig.end['w']:.2f}", "m/s"),
+    )
+    show(
+        text_table(f"{sc.name} — {fig.status}", rows),
+        f"time history: {csv_file}; plot: {png_file}",
+    )
+
+
+@command(
+    app,
+    "modes",
+    options={"altitude": "--altitude", "brakes_deg": "--brakes-deg"},
+)
+def modes_cmd(
+    file: SystemFile,
+    brakes_deg: Annotated[
+        float, typer.Option(help="Symmetric trailing-edge deflection, deg (0 to full brakes).")
+    ] = 0.0,
+    altitude: Annotated[
+        float,
+        typer.Option(
+            help="Altitude, m (ISA, -1000 to 30000). 400 m by default, where the reference's "
+            "§7 runs fly (glide, trim and brakes default to sea level).",
+            min=-1000.0,
+            max=30000.0,
+        ),
+    ] = 400.0,
+    json_out: JsonFlag = False,
+) -> None:
+    """Linear modes about the trimmed glide: period, damping, time to half (§7–8)."""
+    from rich.table import Table
+
+    from ramair.dynamics.model import DynamicsModel
+    from ramair.dynamics.modes import modes as linear_modes
+
+    system = load(file)
+    if not system.payload.mass > 0:
+        raise InputError(
+            "payload.mass", system.payload.mass, "the dynamics need a payload mass > 0"
+        )
+    model = DynamicsModel.from_system(system, altitude)
+    result = linear_modes(model, math.radians(brakes_deg), altitude)
+    if json_out:
+        print_json(result.to_dict())
+        return
+    table = Table(title=title(system.name, f"Modes at brakes {brakes_deg:g}°, {altitude:g} m"))
+    for col in ("mode", "eigenvalue", "period (s)", "damping ratio", "t½ / t×2 (s)"):
+        table.add_column(col, justify="right")
+    for m in result.modes:
+        lam = m.eigenvalue
+        half = (
+            f"{m.time_to_half_s:.2f}"
+            if m.time_to_half_s
+            else (f"×2 in {m.time_to_double_s:.2f}" if m.time_to_double_s else "—")
+        )
+        table.add_row(
+            m.name,
+            f"{lam.real:.3f} ± {abs(lam.imag):.3f}i",
+            f"{m.period_s:.2f}" if m.period_s else "—",
+            f"{m.damping_ratio:.3f}",
+            half,
+        )
+    show(table)

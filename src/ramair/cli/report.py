@@ -1,0 +1,133 @@
+"""Reports: the design report of a system, and the reproduction of the reference."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.table import Table
+from rich.text import Text
+
+from ramair.cli.app import app
+from ramair.cli.common import (
+    JsonFlag,
+    SystemFile,
+    check_outputs,
+    command,
+    out,
+    output_folder,
+    print_json,
+    show,
+)
+from ramair.cli.design import load
+from ramair.errors import InputError
+
+
+@command(app, "reproduce")
+def reproduce_cmd(
+    out_dir: Annotated[
+        Path,
+        typer.Option(
+            "--out", help="Folder for index.html, the figures and the claims; made if missing."
+        ),
+    ] = Path("ramair-reproduction"),
+    examples: Annotated[
+        Path | None,
+        typer.Option(
+            help="The examples folder of ramair's repository [default: found beside it].",
+            show_default=False,
+        ),
+    ] = None,
+    json_out: JsonFlag = False,
+) -> None:
+    """Redraw the reference's figures from ramair's models and judge every quantitative
+    statement of §3–9 against ramair's value: PNGs, claims.csv/json and one HTML page."""
+    from ramair.report.reproduce import EXAMPLES, reproduce
+
+    output_folder(out_dir)
+    folder = examples or EXAMPLES
+    if not Path(folder).is_dir():
+        raise InputError("--examples", str(folder), "is not a folder (give ramair's examples/)")
+    result = reproduce(out_dir, folder)
+    if json_out:
+        print_json(result.to_dict())
+        return
+    misses = [c for c in result.claims if not c["within"]]
+    table = Table(title=f"Outside their band: {len(misses)} of {len(result.claims)} claims")
+    for col in ("§", "quantity", "reference", "ramair", "unit"):
+        table.add_column(col, justify="left" if col in ("§", "quantity", "unit") else "right")
+    for c in misses:
+        table.add_row(
+            Text(c["section"]),
+            Text(c["quantity"]),
+            f"{c['reference']:.4g}",
+            f"{c['ramair']:.4g}",
+            Text(c["unit"]),
+        )
+    show(
+        table,
+        f"{result.within} of {len(result.claims)} claims within their band; "
+        f"{len(result.figures)} figures; {result.seconds:.0f} s. Open {result.index}",
+    )
+
+
+@command(
+    app,
+    "report",
+    options={
+        "altitude": "--altitude",
+        "speed": "--deploy-speed",
+        "angle_deg": "--deploy-angle-deg",
+    },
+)
+def report_cmd(
+    file: SystemFile,
+    output: Annotated[
+        Path, typer.Option("-o", "--output", help="The HTML file to write (self-contained).")
+    ] = Path("report.html"),
+    altitude: Annotated[
+        float,
+        typer.Option(help="Altitude of the glide, trim and modes, m.", min=-1000.0, max=30000.0),
+    ] = 400.0,
+    deploy_speed: Annotated[
+        float | None,
+        typer.Option(
+            help="Opening loads: snatch speed, m/s (with --deploy-altitude).", show_default=False
+        ),
+    ] = None,
+    deploy_altitude: Annotated[
+        float | None,
+        typer.Option(help="Opening loads: altitude at line stretch, m.", show_default=False),
+    ] = None,
+    deploy_angle_deg: Annotated[
+        float, typer.Option(help="Opening loads: flight-path angle below the horizontal, deg.")
+    ] = 0.0,
+    reefing: Annotated[
+        Path | None, typer.Option(help="Opening loads: reefing schedule (TOML).", metavar="FILE")
+    ] = None,
+) -> None:
+    """A design report for a system: geometry, polars, drag, glide, trim, brakes, modes,
+    turns and (given deployment conditions) opening loads, as one self-contained HTML page."""
+    from ramair.files import write_atomic
+    from ramair.inflation import Deployment, load_reefing
+    from ramair.report.design import Opening, design_report
+
+    if (deploy_speed is None) != (deploy_altitude is None):
+        raise InputError(
+            "--deploy-speed", deploy_speed, "give --deploy-speed and --deploy-altitude together"
+        )
+    check_outputs(o=output)
+    system = load(file)
+    opening = None
+    if deploy_speed is not None:
+        try:
+            deployment = Deployment(deploy_speed, deploy_altitude, math.radians(deploy_angle_deg))
+        except InputError as exc:
+            if exc.field == "altitude":
+                raise InputError("--deploy-altitude", exc.value, exc.allowed) from None
+            raise
+        opening = Opening(deployment, reefing=load_reefing(reefing) if reefing else None)
+    write_atomic(output, design_report(system, altitude, opening))
+    out.print(Text(f"report: {output}"))
