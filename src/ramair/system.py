@@ -8,7 +8,6 @@ spells it (``canopy.area``), the value and what is allowed.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import MISSING, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
@@ -16,7 +15,7 @@ from typing import Any
 import tomli_w
 
 from ramair.errors import InputError
-from ramair.files import write_atomic
+from ramair.files import load_toml, write_atomic
 
 #: Sea-level ISA density used by default for the mass ratio (kg/m³), as §7.3 does.
 SEA_LEVEL_DENSITY = 1.225
@@ -158,7 +157,9 @@ class SectionSpec(_Validated):
         self._require("airfoil", bool(self.airfoil.strip()), "must name a section or a .dat file")
         if self.thickness is not None:
             self._require(
-                "thickness", 0 < self.thickness < 0.6, "must be a fraction of chord in (0, 0.6)"
+                "thickness",
+                0.02 <= self.thickness < 0.6,
+                "must be a fraction of chord from 0.02 to 0.6 (the panel solver's envelope)",
             )
         if self.inlet is not None:
             self._require("inlet", 0 < self.inlet < 0.5, "must be a fraction of chord in (0, 0.5)")
@@ -510,16 +511,7 @@ class System(_Validated):
 def load_system(path: str | Path) -> System:
     """Read and validate a system file (TOML)."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except FileNotFoundError:
-        raise InputError("file", str(path), "no such file") from None
-    except OSError as exc:
-        raise InputError("file", str(path), f"cannot be read ({exc.strerror})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError("file", str(path), f"is not valid TOML ({exc})") from None
+    data = load_toml(path)
     system = System.from_dict(data)
     if system.canopy.table is not None:
         # a table named in a system file is found beside the system file

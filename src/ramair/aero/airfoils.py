@@ -18,6 +18,7 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
 from ramair.errors import InputError
+from ramair.files import read_text
 
 #: Shipped sections: name → (file, description). Aliases map to these names.
 BUILTIN = {
@@ -170,6 +171,19 @@ def parse_dat(text: str, source: str = "airfoil") -> Airfoil:
         pts = np.vstack([upper[::-1], lower[1:] if np.allclose(lower[0], upper[0]) else lower])
     if not np.all(np.isfinite(pts)):
         raise InputError(source, "nan", "coordinates must be finite numbers")
+    # A point repeated at once (as some exports write the leading edge) adds no panel.
+    keep = np.concatenate([[True], np.any(np.abs(np.diff(pts, axis=0)) > 1e-12, axis=1)])
+    pts = pts[keep]
+    # Shoelace area: positive for Selig order (trailing edge, over the upper surface to the
+    # leading edge, back under the lower), negative for the same points listed backwards.
+    area = 0.5 * float(
+        np.sum(pts[:, 0] * np.roll(pts[:, 1], -1) - np.roll(pts[:, 0], -1) * pts[:, 1])
+    )
+    span = float(np.ptp(pts[:, 0])) or 1.0
+    if abs(area) < 1e-4 * span**2:
+        raise InputError(source, name or source, "the points enclose no area (not a section)")
+    if area < 0:
+        pts = pts[::-1]
     airfoil = _normalise(name or source, pts)
     upper, lower = airfoil.surfaces()
     if (
@@ -189,14 +203,7 @@ def parse_dat(text: str, source: str = "airfoil") -> Airfoil:
 
 def read_dat(path: str | Path) -> Airfoil:
     """An airfoil from a Selig- or Lednicer-format `.dat` file."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except FileNotFoundError:
-        raise InputError("airfoil", str(path), "no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError("airfoil", str(path), f"cannot be read ({exc})") from None
-    return parse_dat(text, source=str(path))
+    return parse_dat(read_text(path, "airfoil"), source=str(path))
 
 
 def naca4(code: str, n_points: int = 201) -> Airfoil:

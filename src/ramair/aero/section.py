@@ -291,6 +291,11 @@ def solve(panels: Panels) -> SectionSolution:
     return SectionSolution(panels=panels, gamma_x=gamma[:, 0], gamma_y=gamma[:, 1], a_t=a_t)
 
 
+def _known(x: float) -> float | None:
+    """A number, or None where it could not be found (NaN inside)."""
+    return float(x) if np.isfinite(x) else None
+
+
 @dataclass(frozen=True, eq=False)
 class SectionCharacteristics:
     """What the canopy model needs of a section, and the polar behind it.
@@ -361,8 +366,8 @@ class SectionCharacteristics:
                 "alpha_deg": float(a),
                 "CL": float(cl),
                 "Cm": float(cm),
-                "stagnation_x": float(sx),
-                "stagnation_y": float(sy),
+                "stagnation_x": _known(sx),
+                "stagnation_y": _known(sy),
             }
             for a, cl, cm, sx, sy in zip(
                 np.degrees(self.alpha),
@@ -389,15 +394,15 @@ class SectionCharacteristics:
             "cm_slope": self.cm_slope,
             "fit_range_deg": list(self.fit_range),
             "stagnation_travel_0_10_deg": {
-                "along_surface_percent_chord": 100 * travel["along_surface"],
-                "vertical_percent_chord": 100 * travel["vertical"],
+                "along_surface_percent_chord": _known(100 * travel["along_surface"]),
+                "vertical_percent_chord": _known(100 * travel["vertical"]),
             },
             "polar": {
                 "alpha_deg": np.degrees(self.alpha).tolist(),
                 "CL": self.CL.tolist(),
                 "Cm": self.Cm.tolist(),
-                "stagnation_x": self.stagnation_x.tolist(),
-                "stagnation_y": self.stagnation_y.tolist(),
+                "stagnation_x": [_known(x) for x in self.stagnation_x],
+                "stagnation_y": [_known(y) for y in self.stagnation_y],
             },
         }
 

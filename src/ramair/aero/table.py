@@ -17,6 +17,7 @@ is where CL peaks in α at each deflection.
 from __future__ import annotations
 
 import csv
+import math
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -26,7 +27,7 @@ from scipy.interpolate import RegularGridInterpolator
 from ramair.aero.model import AeroModel, ForceCoefficients, SystemCoefficients
 from ramair.aero.parachute import ParachuteAero
 from ramair.errors import InputError
-from ramair.files import atomic_path
+from ramair.files import atomic_path, read_csv_rows
 from ramair.system import System
 
 COLUMNS = ("alpha_deg", "CL", "CD", "Cm")
@@ -47,11 +48,7 @@ class CanopyTable:
     def read_csv(cls, path: str | Path) -> CanopyTable:
         """Read a table; every (α, brake) pair of a rectangular grid must be present once."""
         path = Path(path)
-        try:
-            with path.open(newline="") as fh:
-                rows = list(csv.DictReader(fh))
-        except FileNotFoundError:
-            raise InputError("canopy.table", str(path), "no such file") from None
+        rows = read_csv_rows(path, "canopy.table")
         if not rows:
             raise InputError("canopy.table", str(path), "has no data rows")
         missing = [c for c in COLUMNS if c not in rows[0]]
@@ -73,6 +70,10 @@ class CanopyTable:
                 raise InputError(
                     "canopy.table", str(path), f"line {k}: every value must be a number"
                 ) from None
+            if not all(math.isfinite(v) for v in (a, d, *vals)):
+                raise InputError(
+                    "canopy.table", str(path), f"line {k}: every value must be finite (no nan, inf)"
+                )
             data.append((a, d, *vals))
         arr = np.array(data)
         alphas, brakes = np.unique(arr[:, 0]), np.unique(arr[:, 1])

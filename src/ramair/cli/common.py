@@ -107,7 +107,8 @@ def command(app: typer.Typer, name: str, options: Mapping[str, str] | None = Non
 
 # --- options every family uses -------------------------------------------------------------
 SystemFile = Annotated[
-    Path, typer.Argument(help="System file (TOML), e.g. examples/standard-300m2.toml")
+    Path,
+    typer.Argument(help="System file (TOML), e.g. examples/standard-300m2.toml", metavar="FILE"),
 ]
 JsonFlag = Annotated[
     bool, typer.Option("--json", help="Print the result as JSON instead of a table.")
@@ -116,9 +117,9 @@ CsvPath = Annotated[
     Path | None,
     typer.Option("--csv", help="Also write the table to this CSV file.", metavar="PATH"),
 ]
-Altitude = Annotated[
-    float, typer.Option(help="Altitude, m (ISA, -1000 to 30000).", min=-1000.0, max=30000.0)
-]
+Altitude = Annotated[float, typer.Option(help="Altitude, m (ISA, -1000 to 30000).")]
+#: Altitudes a canopy flies at, m: from below-sea-level drop zones to above §1's 35,000 ft.
+FLIGHT_ALTITUDES = (-1000.0, 30_000.0)
 
 
 def plot_option(what: str) -> Any:
@@ -188,6 +189,11 @@ def parse_values(option: str, text: str | None, limit: int) -> list[float] | Non
     if not 0 < values.size <= limit or not np.all(np.isfinite(values)):
         raise InputError(option, text, allowed)
     return values
+
+
+def check_altitude(value: float, option: str = "--altitude") -> float:
+    """An altitude option inside the flight envelope."""
+    return in_range(option, value, *FLIGHT_ALTITUDES, " m")
 
 
 def in_range(option: str, value: float, low: float, high: float, unit: str = "") -> float:

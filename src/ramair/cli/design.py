@@ -13,6 +13,7 @@ from ramair.cli.common import (
     CsvPath,
     JsonFlag,
     SystemFile,
+    check_altitude,
     check_outputs,
     command,
     in_range,
@@ -200,6 +201,7 @@ def sweep_cmd(
     Exactly one of: --aspect-ratio with --length-ratio; --area; --wing-loading. A list is
     2,2.5,3 or start:stop:count, at most 1,000 values (250,000 points in an A × R/b grid).
     """
+    check_altitude(altitude)
     n = MAX_SWEEP_VALUES
     A = parse_values("--aspect-ratio", aspect_ratio, n)
     Rb = parse_values("--length-ratio", length_ratio, n)
@@ -338,7 +340,8 @@ def section_cmd(
         str,
         typer.Argument(
             help="Section: clarky, ls417, naca + 4 digits (naca4412), or a .dat file "
-            "(Selig or Lednicer order)."
+            "(Selig or Lednicer order).",
+            metavar="NAME",
         ),
     ],
     thickness: Annotated[

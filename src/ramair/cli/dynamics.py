@@ -12,6 +12,7 @@ from ramair.cli.app import app
 from ramair.cli.common import (
     JsonFlag,
     SystemFile,
+    check_altitude,
     command,
     output_folder,
     plots,
@@ -23,13 +24,16 @@ from ramair.cli.common import (
     write_csv,
 )
 from ramair.cli.design import load
-from ramair.errors import AnalysisError, InputError
+from ramair.errors import AnalysisError
 
 
 @command(app, "simulate")
 def simulate_cmd(
     scenario: Annotated[
-        Path, typer.Argument(help="Scenario file (TOML), e.g. examples/scenarios/flare-small.toml")
+        Path,
+        typer.Argument(
+            help="Scenario file (TOML), e.g. examples/scenarios/flare-small.toml", metavar="FILE"
+        ),
     ],
     out_dir: Annotated[
         Path,
@@ -127,10 +131,8 @@ def modes_cmd(
     altitude: Annotated[
         float,
         typer.Option(
-            help="Altitude, m (ISA, -1000 to 30000). 400 m by default, where the reference's "
+            help="Altitude, m (ISA). 400 m by default, where the reference's "
             "§7 runs fly (glide, trim and brakes default to sea level).",
-            min=-1000.0,
-            max=30000.0,
         ),
     ] = 400.0,
     json_out: JsonFlag = False,
@@ -141,11 +143,8 @@ def modes_cmd(
     from ramair.dynamics.model import DynamicsModel
     from ramair.dynamics.modes import modes as linear_modes
 
+    check_altitude(altitude)
     system = load(file)
-    if not system.payload.mass > 0:
-        raise InputError(
-            "payload.mass", system.payload.mass, "the dynamics need a payload mass > 0"
-        )
     model = DynamicsModel.from_system(system, altitude)
     result = linear_modes(model, math.radians(brakes_deg), altitude)
     if json_out:

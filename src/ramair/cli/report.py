@@ -14,6 +14,7 @@ from ramair.cli.app import app
 from ramair.cli.common import (
     JsonFlag,
     SystemFile,
+    check_altitude,
     check_outputs,
     command,
     out,
@@ -89,7 +90,7 @@ def report_cmd(
     ] = Path("report.html"),
     altitude: Annotated[
         float,
-        typer.Option(help="Altitude of the glide, trim and modes, m.", min=-1000.0, max=30000.0),
+        typer.Option(help="Altitude of the glide, trim and modes, m."),
     ] = 400.0,
     deploy_speed: Annotated[
         float | None,
@@ -114,6 +115,7 @@ def report_cmd(
     from ramair.inflation import Deployment, load_reefing
     from ramair.report.design import Opening, design_report
 
+    check_altitude(altitude)
     if (deploy_speed is None) != (deploy_altitude is None):
         raise InputError(
             "--deploy-speed", deploy_speed, "give --deploy-speed and --deploy-altitude together"

@@ -14,6 +14,7 @@ from ramair.cli.common import (
     CsvPath,
     JsonFlag,
     SystemFile,
+    check_altitude,
     check_outputs,
     command,
     in_range,
@@ -91,6 +92,7 @@ def glide_cmd(
     """
     from ramair.steady.glide import DESIGN_CL, GlideResult, glide
 
+    check_altitude(altitude)
     if cl is not None and alpha_deg is not None:
         raise InputError("--alpha-deg", alpha_deg, "give --cl or --alpha-deg, not both")
     if alpha_deg is not None:
@@ -139,6 +141,7 @@ def trim_cmd(
 
     from ramair.steady.trim import moment_curves, trim
 
+    check_altitude(altitude)
     check_outputs(csv=csv_path, plot=plot)
     system = load(file)
     mu = None
@@ -174,6 +177,7 @@ def rig_cmd(
     """The rigging angle μ that trims the system at a design CL (§6.1)."""
     from ramair.steady.trim import TrimResult, rig_for_cl
 
+    check_altitude(altitude)
     check_outputs(csv=csv_path)
     system = load(file)
     result = rig_for_cl(system, cl, math.radians(brakes_deg), altitude)
@@ -204,6 +208,7 @@ def brakes_cmd(
 
     from ramair.steady.trim import BrakeSweep, TrimResult, brake_sweep
 
+    check_altitude(altitude)
     if not 2 <= steps <= MAX_BRAKE_STEPS:
         raise InputError("--steps", steps, f"must be a whole number from 2 to {MAX_BRAKE_STEPS}")
     check_outputs(csv=csv_path, plot=plot)
@@ -246,6 +251,7 @@ def turn_cmd(
     """Steady turn from eqs (19)–(20): rate, radius, bank; the spiral boundary of §8.3."""
     from ramair.steady.turn import TurnResult, steady_turn
 
+    check_altitude(altitude)
     system = load(file)
     result = steady_turn(system, math.radians(asym_deg), altitude)
     data = result.to_dict()

@@ -144,6 +144,10 @@ class DynamicsModel:
     ) -> DynamicsModel:
         """The dynamics of `system`; apparent and enclosed masses are evaluated at
         `altitude` (m) and scaled with density as the system climbs or descends."""
+        if not system.payload.mass > 0:
+            raise InputError(
+                "payload.mass", system.payload.mass, "the dynamics need a payload mass > 0 kg"
+            )
         aero = system_aero(system)
         if aero.coefficients(0.0).canopy.Cm is None:
             raise InputError(

@@ -249,6 +249,10 @@ def inflate(
         system, reefing, code, steps, after, deployment.altitude, constant_speed
     )
     m = system.mass
+    if not m > 0:
+        raise InputError(
+            "payload.mass", system.payload.mass, "an opening needs a mass: payload + canopy > 0 kg"
+        )
     th0 = math.pi / 2 - deployment.angle
     summary = np.zeros(K.N_SUMMARY + 2 * frac.size)
     rows = frac.size * (steps + 3) + int(after * steps) + 8 * steps

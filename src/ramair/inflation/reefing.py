@@ -26,14 +26,14 @@ File (TOML), e.g. examples/inflation/ars-drop-test-10.toml:
 
 from __future__ import annotations
 
-import csv
-import tomllib
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ramair.errors import InputError
+from ramair.files import load_toml, read_csv_rows
 
 #: Dimensionless inflation times τ0 = Vs·ti/D0 of §9.3.
 SLIDER_TAU0 = 14.0
@@ -92,13 +92,7 @@ class ForceSignature:
     @classmethod
     def read_csv(cls, path: str | Path) -> ForceSignature:
         path = Path(path)
-        try:
-            with path.open(newline="") as f:
-                rows = list(csv.DictReader(f))
-        except OSError as e:
-            raise InputError(
-                "force_coefficient_table", str(path), f"cannot be read ({e.strerror})"
-            ) from None
+        rows = read_csv_rows(path, "force_coefficient_table")
         if not rows or not {"tau", "CF"} <= set(rows[0]):
             raise InputError("force_coefficient_table", str(path), "needs columns tau, CF")
         try:
@@ -216,12 +210,7 @@ class Reefing:
 def load_reefing(path: str | Path) -> Reefing:
     """Read and validate a reefing schedule (TOML); a force table is relative to the file."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except OSError as e:
-        raise InputError("reefing", str(path), f"cannot be read ({e.strerror})") from None
-    except tomllib.TOMLDecodeError as e:
-        raise InputError("reefing", str(path), f"is not valid TOML ({e})") from None
+    data = load_toml(path, "reefing")
     unknown = set(data) - TOP_KEYS
     if unknown:
         raise InputError(sorted(unknown)[0], None, f"unknown key; allowed: {sorted(TOP_KEYS)}")
@@ -244,16 +233,22 @@ def load_reefing(path: str | Path) -> Reefing:
             if key == "slider":
                 if not isinstance(v, bool):
                     raise InputError(f"{at}.slider", v, "must be true or false")
-            elif isinstance(v, bool) or not isinstance(v, int | float):
-                raise InputError(f"{at}.{key}", v, "must be a number")
+            elif isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise InputError(f"{at}.{key}", v, "must be a finite number")
             values[key] = v if key == "slider" else float(v)
         stages.append(Stage(**values))
     signature = None
     if "force_coefficient_table" in data:
-        signature = ForceSignature.read_csv(path.parent / str(data["force_coefficient_table"]))
+        table = data["force_coefficient_table"]
+        if not isinstance(table, str):
+            raise InputError("force_coefficient_table", table, "must be the path of a CSV file")
+        signature = ForceSignature.read_csv(path.parent / table)
     steady = data.get("steady_force_coefficient")
     if steady is None:
         steady = signature.steady if signature is not None else STEADY_CF
     elif isinstance(steady, bool) or not isinstance(steady, int | float):
         raise InputError("steady_force_coefficient", steady, "must be a number")
-    return Reefing(tuple(stages), float(steady), signature, str(data.get("name", path.stem)))
+    name = data.get("name", path.stem)
+    if not isinstance(name, str):
+        raise InputError("name", name, "must be a string")
+    return Reefing(tuple(stages), float(steady), signature, name)

@@ -21,7 +21,7 @@ from typing import ClassVar
 import numpy as np
 
 from ramair.aero.table import system_aero
-from ramair.errors import InputError
+from ramair.errors import AnalysisError, InputError
 from ramair.quantities import Quantity, quantity
 from ramair.steady.trim import trim
 from ramair.system import G0, System
@@ -98,6 +98,12 @@ def steady_turn(
     cn_r = -t.CD / 6.0
     b = system.canopy.span
     r = -(cn_delta / cn_r) * (2.0 * t.V / b) * asymmetric
+    if not r > 0:
+        raise AnalysisError(
+            f"no turn: deflecting one side by {np.degrees(asymmetric):g}° adds no drag "
+            f"(dCD/dδ = {dcd:.3g}), so eq (19) gives no yaw"
+            + (" — the canopy table has data at one brake deflection only" if dcd == 0 else "")
+        )
     a_c = t.u * r
     if a_c >= G0:
         raise InputError(
