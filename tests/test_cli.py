@@ -129,9 +129,11 @@ def test_bad_system_file_exits_2_with_one_line(tmp_path, case, command):
     ],
 )
 def test_bad_options_exit_2(args, expected):
+    """Bad input exits 2; a lift coefficient the model cannot reach is an analysis without
+    an answer and exits 1 — one line either way."""
     args = [a.replace("{f}", str(example("standard-300m2"))) for a in args]
     result = ramair(*args)
-    assert result.returncode == 2
+    assert result.returncode == (1 if expected == "not reached" else 2)
     assert expected in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
     assert "Traceback" not in result.stderr
@@ -140,7 +142,7 @@ def test_bad_options_exit_2(args, expected):
 def test_csv_is_not_written_when_the_analysis_fails(tmp_path):
     path = tmp_path / "glide.csv"
     result = ramair("glide", example("standard-300m2"), "--cl", "9", "--csv", path)
-    assert result.returncode == 2 and not path.exists()
+    assert result.returncode == 1 and not path.exists()  # an analysis without an answer
     assert list(tmp_path.iterdir()) == []
 
 
@@ -213,7 +215,7 @@ def test_trim_bad_input_exits_2(args, expected):
         for a in args
     ]
     result = ramair(*args)
-    assert result.returncode == 2, result.stderr
+    assert result.returncode == (1 if expected == "not reached" else 2), result.stderr
     assert expected in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
 

@@ -40,7 +40,7 @@ def read_text(path: str | Path, field: str = "file") -> str:
     shown = str(path)
     try:
         if not path.exists():
-            raise InputError(field, shown, "no such file")
+            raise InputError(field, shown, "cannot be read: no such file")
         if path.is_dir():
             raise InputError(field, shown, "is a folder, not a file")
         if not path.is_file():
@@ -102,12 +102,21 @@ def _default_mode() -> int:
     return 0o666 & ~mask
 
 
-def check_output_file(path: str | Path, field: str = "-o") -> Path:
+def check_output_file(
+    path: str | Path, field: str = "-o", inputs: tuple[str | Path, ...] = ()
+) -> Path:
     """Refuse an output file path before any work: its folder must exist and be writable,
-    and the path must not be a folder. `field` names the option (``--csv``)."""
+    the path must not be a folder, a device or one of the run's `inputs`. `field` names the
+    option (``--csv``). A symbolic link is followed: the file it points to is replaced."""
     path = Path(path)
     if path.is_dir():
         raise InputError(field, str(path), "is a folder; give a file name")
+    if path.exists() and not path.is_file():
+        # Renaming over it would replace a device such as /dev/null with a plain file.
+        raise InputError(field, str(path), "is not a regular file (a device or a pipe)")
+    for given in inputs:
+        if path.exists() and Path(given).exists() and path.samefile(given):
+            raise InputError(field, str(path), "is an input of this run; give another name")
     folder = path.parent
     if not folder.is_dir():
         raise InputError(field, str(path), "its folder does not exist")
@@ -147,6 +156,8 @@ def atomic_path(path: str | Path, field: str = "-o") -> Iterator[Path]:
     """
     path = Path(path)
     check_output_file(path, field)
+    if path.is_symlink():
+        path = path.resolve()
     try:
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".ramair-", suffix=path.suffix)
     except OSError as exc:

@@ -158,7 +158,9 @@ def parse_dat(text: str, source: str = "airfoil") -> Airfoil:
     if len(rows) < 5:
         raise InputError(source, len(rows), "needs at least 5 coordinate pairs")
     pts = np.array(rows)
-    if pts[0, 0] > 1.5 and pts[0, 1] > 1.5:  # Lednicer: counts, then upper and lower LE → TE
+    counts = pts[0]
+    if np.all(counts > 1.5) and np.all(counts == np.round(counts)) and counts.sum() == len(pts) - 1:
+        # Lednicer: the point counts, then the upper and lower surfaces, leading edge → TE
         n_up, n_lo = int(pts[0, 0]), int(pts[0, 1])
         body = pts[1:]
         if n_up + n_lo != len(body):
@@ -197,6 +199,11 @@ def parse_dat(text: str, source: str = "airfoil") -> Airfoil:
             name or source,
             "points must run trailing edge → upper surface → leading edge → "
             "lower surface → trailing edge (Selig order)",
+        )
+    thickness, _ = airfoil.thickness_and_camber(np.linspace(0.0, 1.0, 201))
+    if np.min(thickness) < -1e-3:
+        raise InputError(
+            source, name or source, "the upper and lower surfaces cross (the outline is twisted)"
         )
     return airfoil
 

@@ -74,6 +74,10 @@ class CanopyTable:
                 raise InputError(
                     "canopy.table", str(path), f"line {k}: every value must be finite (no nan, inf)"
                 )
+            if vals[1] < 0:
+                raise InputError(
+                    "canopy.table", str(path), f"line {k}: CD = {vals[1]:g} must be >= 0"
+                )
             data.append((a, d, *vals))
         arr = np.array(data)
         alphas, brakes = np.unique(arr[:, 0]), np.unique(arr[:, 1])

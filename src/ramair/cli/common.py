@@ -9,6 +9,7 @@ import json
 import math
 import os
 import sys
+import warnings
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -19,7 +20,7 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from ramair.errors import AnalysisError, InputError, NoSolutionError, RamairError
+from ramair.errors import AnalysisError, InputError, RamairError
 from ramair.files import atomic_path, check_output_file, check_output_folder
 from ramair.quantities import Quantity
 
@@ -43,20 +44,33 @@ PLOT_SUFFIXES = (".png", ".pdf", ".svg")
 def reported(options: Mapping[str, str] | None = None) -> Iterator[None]:
     """Turn ramair's errors into one line on stderr and an exit status.
 
-    Bad input (`InputError`, and a request the model cannot meet, `NoSolutionError`) exits
-    2; an analysis without an answer (`AnalysisError`: no trim, divergence) exits 1. An
+    Bad input (`InputError`) exits 2; an analysis without an answer (`AnalysisError`: no
+    trim, a lift coefficient the model cannot reach, divergence) exits 1. An
     error raised by the library names its own field (``CL``, ``altitude``); `options` maps
     those to the command-line option the user typed (``--cl``). Anything else is a bug in
-    ramair: one line saying so, exit 3 (RAMAIR_DEBUG=1 shows the traceback).
+    ramair: one line saying so, exit 3 (RAMAIR_DEBUG=1 shows the traceback). Python
+    warnings from the libraries underneath print as one line each, and floating-point
+    warnings not at all (every printed result is checked to be finite).
     """
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r".*encountered in", category=RuntimeWarning)
+        warnings.showwarning = _one_line_warning
+        with _contract(options):
+            yield
+
+
+def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    warn([f"{category.__name__}: {message}"])
+
+
+@contextmanager
+def _contract(options: Mapping[str, str] | None) -> Iterator[None]:
     try:
         yield
     except InputError as exc:
         field = (options or {}).get(exc.field, exc.field)
         shown = exc if field == exc.field else InputError(field, exc.value, exc.allowed)
         fail(f"{shown}", BAD_INPUT)
-    except NoSolutionError as exc:
-        fail(f"{exc}", BAD_INPUT)
     except AnalysisError as exc:
         fail(f"{exc}", FAILED)
     except RamairError as exc:
@@ -136,16 +150,21 @@ def check_plot(path: Path | None, option: str = "--plot") -> None:
         raise InputError(option, str(path), f"must end in {', '.join(PLOT_SUFFIXES)}")
 
 
-def check_outputs(**paths: Path | None) -> None:
-    """Check output files given as option=path (``csv=...``) before any work is done."""
+def check_outputs(inputs: tuple[Path | None, ...] = (), **paths: Path | None) -> None:
+    """Check output files given as option=path (``csv=...``) before any work is done; none
+    may be one of the run's `inputs`, nor two of them the same file."""
+    given = tuple(p for p in inputs if p is not None)
+    seen: list[Path] = []
     for option, path in paths.items():
         if path is None:
             continue
         name = "-" * (1 + (len(option) > 1)) + option.replace("_", "-")
+        check_output_file(path, name, given)
         if option == "plot":
             check_plot(path, name)
-        else:
-            check_output_file(path, name)
+        if any(Path(path).absolute() == other for other in seen):
+            raise InputError(name, str(path), "is already another output of this run")
+        seen.append(Path(path).absolute())
 
 
 def output_folder(path: Path, option: str = "--out") -> Path:
@@ -227,6 +246,7 @@ def title(name: str, what: str) -> str:
 
 def quantity_table(heading: str, data: Mapping, quantities: Iterable[Quantity]) -> Table:
     """A three-column table (quantity, value, unit) of `data` as `quantities` describe it."""
+    finite(dict(data))
     return text_table(heading, ((q.label, q.format(q.value(data)), q.unit) for q in quantities))
 
 
@@ -250,6 +270,7 @@ def rows_table(
 ) -> Table:
     """A table with one row per record and one column per quantity (heading with unit);
     `note` adds a last column of text, `section_before` a rule before some rows."""
+    records = finite(list(records))
     table = Table(title=Text(heading))
     for q in columns:
         table.add_column(Text(q.column), justify="left" if q.key in ("item",) else "right")

@@ -16,6 +16,7 @@ from ramair.cli.common import (
     check_altitude,
     check_outputs,
     command,
+    finite,
     in_range,
     parse_values,
     plot_option,
@@ -68,7 +69,7 @@ def polar_cmd(
     import numpy as np
 
     from ramair.aero.model import Polar, polar
-    from ramair.aero.parachute import ParachuteAero
+    from ramair.aero.table import system_aero
     from ramair.aero.wing import WingAero
     from ramair.steady.design import maximum_lift_to_drag
 
@@ -85,10 +86,14 @@ def polar_cmd(
             alpha_step_deg,
             f"gives {n:,} angles; at most {MAX_POLAR_POINTS:,} (take a larger step)",
         )
-    check_outputs(csv=csv_path)
+    check_outputs((file,), csv=csv_path)
     system = load(file)
     alpha = np.radians(alpha_min_deg + alpha_step_deg * np.arange(n))
-    model = WingAero.from_canopy(system.canopy) if wing_alone else ParachuteAero.from_system(system)
+    if wing_alone and system.canopy.table:
+        raise InputError(
+            "--wing-alone", True, "needs eqs (1)–(4): the system's canopy is a measured table"
+        )
+    model = WingAero.from_canopy(system.canopy) if wing_alone else system_aero(system)
     result = polar(model, alpha)
     best = maximum_lift_to_drag(model)
     rows = result.records()
@@ -117,7 +122,7 @@ def breakdown_cmd(
     """Where the drag comes from at a design CL (the tables of §4.5)."""
     from ramair.steady.design import DragBreakdown, drag_breakdown
 
-    check_outputs(csv=csv_path)
+    check_outputs((file,), csv=csv_path)
     system = load(file)
     result = drag_breakdown(system, cl)
     rows = result.records()
@@ -238,8 +243,15 @@ def sweep_cmd(
                 f"with --length-ratio gives {A.size * Rb.size:,} points; "
                 f"at most {MAX_GRID_POINTS:,}",
             )
-    check_outputs(csv=csv_path)
+    check_outputs((file,), csv=csv_path)
     system = load(file)
+    if system.canopy.table and kinds != ["wing-loading"]:
+        warn(
+            [
+                "a design sweep changes the geometry, so it uses eqs (5)–(7), not the measured "
+                f"canopy table {system.canopy.table}"
+            ]
+        )
     if kinds == ["grid"]:
         _sweep_grid(system, A, Rb, cl, json_out, csv_path)
     elif kinds == ["area"]:
@@ -262,6 +274,7 @@ def _sweep_grid(system, A, Rb, cl, json_out, csv_path) -> None:
     from ramair.steady.design import sweep_aspect_length
 
     grid = sweep_aspect_length(system, A, Rb, cl)
+    finite(grid.to_dict())
     write_csv(csv_path, grid.records())
     if json_out:
         print_json(grid.to_dict())
@@ -308,6 +321,7 @@ def _sweep_wing_loading(system, wl, lds, cl, altitude, json_out, csv_path) -> No
     from ramair.steady.design import system_wing_loading_chart
 
     chart = system_wing_loading_chart(system, wl, lds, cl, altitude)
+    finite(chart.to_dict())
     write_csv(csv_path, chart.records())
     if json_out:
         print_json(chart.to_dict())
@@ -369,7 +383,7 @@ def section_cmd(
 
     # The same limits as a system file's canopy.section.
     SectionSpec(name, thickness, inlet, math.radians(cut_angle_deg), panels)
-    check_outputs(csv=csv_path, plot=plot)
+    check_outputs((Path(name),), csv=csv_path, plot=plot)
     ch = named_section(name, thickness, inlet, math.radians(cut_angle_deg), panels)
     data = ch.to_dict()
     if plot is not None:

@@ -14,6 +14,7 @@ from ramair.cli.common import (
     SystemFile,
     check_altitude,
     command,
+    finite,
     output_folder,
     plots,
     print_json,
@@ -81,6 +82,7 @@ def simulate_cmd(
     cols = columns(history)
     ok = history.valid[0]
     fig = key_figures(history)
+    finite(fig.to_dict())
     out_dir.mkdir(parents=True, exist_ok=True)
     with atomic_paths({"csv": csv_file, "png": png_file}) as tmp:
         write_csv(
@@ -147,6 +149,7 @@ def modes_cmd(
     system = load(file)
     model = DynamicsModel.from_system(system, altitude)
     result = linear_modes(model, math.radians(brakes_deg), altitude)
+    finite(result.to_dict())
     if json_out:
         print_json(result.to_dict())
         return

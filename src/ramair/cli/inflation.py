@@ -100,7 +100,7 @@ def inflate_cmd(
         raise InputError("--speed", speed, f"must be at most {MAX_SNATCH_SPEED:g} m/s")
     if free and reefing:
         raise InputError("--free", True, "applies only without --reefing (stages say their own)")
-    check_outputs(csv=csv_path, plot=plot)
+    check_outputs((file, reefing), csv=csv_path, plot=plot)
     deployment = Deployment(speed, altitude, math.radians(angle_deg))
     system = load(file)
     schedule = load_reefing(reefing) if reefing else Reefing.unreefed(slider=not free)

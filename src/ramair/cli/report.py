@@ -120,7 +120,7 @@ def report_cmd(
         raise InputError(
             "--deploy-speed", deploy_speed, "give --deploy-speed and --deploy-altitude together"
         )
-    check_outputs(o=output)
+    check_outputs((file, reefing), o=output)
     system = load(file)
     opening = None
     if deploy_speed is not None:

@@ -100,7 +100,7 @@ def glide_cmd(
     target = DESIGN_CL if cl is None else cl
     if not (math.isfinite(target) and target > 0):
         raise InputError("--cl", target, "must be a number > 0")
-    check_outputs(csv=csv_path)
+    check_outputs((file,), csv=csv_path)
     system = load(file)
     if alpha_deg is not None:
         result = glide(system, alpha=math.radians(alpha_deg), altitude=altitude)
@@ -142,7 +142,7 @@ def trim_cmd(
     from ramair.steady.trim import moment_curves, trim
 
     check_altitude(altitude)
-    check_outputs(csv=csv_path, plot=plot)
+    check_outputs((file,), csv=csv_path, plot=plot)
     system = load(file)
     mu = None
     if rigging_deg is not None:
@@ -178,7 +178,7 @@ def rig_cmd(
     from ramair.steady.trim import TrimResult, rig_for_cl
 
     check_altitude(altitude)
-    check_outputs(csv=csv_path)
+    check_outputs((file,), csv=csv_path)
     system = load(file)
     result = rig_for_cl(system, cl, math.radians(brakes_deg), altitude)
     _emit_trim(
@@ -211,7 +211,7 @@ def brakes_cmd(
     check_altitude(altitude)
     if not 2 <= steps <= MAX_BRAKE_STEPS:
         raise InputError("--steps", steps, f"must be a whole number from 2 to {MAX_BRAKE_STEPS}")
-    check_outputs(csv=csv_path, plot=plot)
+    check_outputs((file,), csv=csv_path, plot=plot)
     system = load(file)
     sweep = brake_sweep(system, np.linspace(0.0, system.brakes.max, steps), altitude, headwind)
     if plot is not None:

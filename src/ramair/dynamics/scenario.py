@@ -163,7 +163,11 @@ def load_scenario(path: str | Path) -> Scenario:
     every = data.get("record_every", 5)
     if isinstance(every, bool) or not isinstance(every, int) or not 1 <= every <= MAX_STEPS:
         raise InputError("record_every", every, "must be a whole number >= 1")
+    if dt > duration:
+        raise InputError("dt", dt, f"must be at most the duration, {duration:g} s")
     steps = math.ceil(duration / dt)
+    if every > steps:
+        raise InputError("record_every", every, f"must be at most the {steps:,} steps of the run")
     if steps > MAX_STEPS:
         raise InputError(
             "dt", dt, f"gives {steps:,} steps over {duration:g} s; at most {MAX_STEPS:,}"

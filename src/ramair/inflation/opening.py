@@ -227,6 +227,10 @@ def _failure(status: int, summary: np.ndarray, reefing: Reefing, rec: np.ndarray
     return None
 
 
+#: The longest history an opening may record, rows.
+MAX_RECORDED_ROWS = 5_000_000
+
+
 def inflate(
     system: System,
     deployment: Deployment,
@@ -264,6 +268,11 @@ def inflate(
         )  # fmt: skip
         if int(summary[K.S_STATUS]) != K.FULL:
             break
+        if rows > MAX_RECORDED_ROWS:
+            raise AnalysisError(
+                f"the opening did not finish within {MAX_RECORDED_ROWS:,} recorded steps "
+                "(stages that never disreef, or a speed that never falls to disreef_speed?)"
+            )
         rows *= 4
     status = int(summary[K.S_STATUS])
     reason = _failure(status, summary, reefing, rec)

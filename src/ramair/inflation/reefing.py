@@ -41,6 +41,12 @@ FREE_TAU0 = 3.5
 #: Steady force coefficient after inflation, on S0 (§9.3: full brakes, 1.0).
 STEADY_CF = 1.0
 
+#: The envelope of a schedule: the smallest reefed area (of S0), the largest dimensionless
+#: inflation time, and the latest inflation time or disreef after line stretch (s).
+MIN_AREA_FRACTION = 0.01
+MIN_TAU0, MAX_TAU0 = 0.5, 1000.0
+MIN_TIME, MAX_TIME = 0.01, 600.0
+
 STAGE_KEYS = {"area_fraction", "slider", "tau0", "inflation_time", "disreef_time", "disreef_speed"}
 TOP_KEYS = {"name", "steady_force_coefficient", "force_coefficient_table", "stages"}
 
@@ -74,6 +80,13 @@ class ForceSignature:
             )
         if np.any(cf < 0.0) or cf[-1] <= 0.0:
             raise InputError(f"{where}: CF", cf.tolist()[-3:], "must be >= 0, the last > 0")
+        if not MIN_TAU0 <= tau[-1] <= MAX_TAU0 or np.any(cf > 5.0):
+            raise InputError(
+                where,
+                None,
+                f"tau must end between {MIN_TAU0:g} and {MAX_TAU0:g} and CF stay at most 5 "
+                "(the envelope)",
+            )
         object.__setattr__(self, "tau", tau)
         object.__setattr__(self, "cf", cf)
 
@@ -146,18 +159,23 @@ class Reefing:
         for i, s in enumerate(self.stages):
             at = f"stages[{i + 1}]"
             f = s.area_fraction
-            if not (isinstance(f, int | float) and 0.0 < f <= 1.0):
-                raise InputError(f"{at}.area_fraction", f, "must be in (0, 1]")
+            if not (isinstance(f, int | float) and MIN_AREA_FRACTION <= f <= 1.0):
+                raise InputError(
+                    f"{at}.area_fraction", f, f"must be in (0, 1], at least {MIN_AREA_FRACTION:g}"
+                )
             if not f > previous_fraction:
                 raise InputError(
                     f"{at}.area_fraction",
                     f,
                     f"stages must grow: must be > the previous stage's {previous_fraction:g}",
                 )
-            for key in ("tau0", "inflation_time"):
+            for key, least, most in (
+                ("tau0", MIN_TAU0, MAX_TAU0),
+                ("inflation_time", MIN_TIME, MAX_TIME),
+            ):
                 v = getattr(s, key)
-                if v is not None and not (np.isfinite(v) and v > 0):
-                    raise InputError(f"{at}.{key}", v, "must be > 0")
+                if v is not None and not (np.isfinite(v) and least <= v <= most):
+                    raise InputError(f"{at}.{key}", v, f"must be from {least:g} to {most:g}")
             if s.tau0 is not None and s.inflation_time is not None:
                 raise InputError(f"{at}.tau0", s.tau0, "give tau0 or inflation_time, not both")
             triggers = (s.disreef_time is not None) + (s.disreef_speed is not None)
@@ -174,18 +192,22 @@ class Reefing:
                 )
             if s.disreef_time is not None:
                 t = s.disreef_time
-                if not (np.isfinite(t) and t > previous_time):
+                if not (np.isfinite(t) and previous_time < t <= MAX_TIME):
                     allowed = (
                         "must be after deployment (line stretch is t = 0 s)"
                         if previous_time == 0.0
                         else f"must be after the previous disreef at {previous_time:g} s"
                     )
+                    if np.isfinite(t) and t > MAX_TIME:
+                        allowed = f"must be at most {MAX_TIME:g} s after line stretch"
                     raise InputError(f"{at}.disreef_time", t, allowed)
                 previous_time = t
             if s.disreef_speed is not None and not (
-                np.isfinite(s.disreef_speed) and s.disreef_speed > 0
+                np.isfinite(s.disreef_speed) and 0 < s.disreef_speed <= 300.0
             ):
-                raise InputError(f"{at}.disreef_speed", s.disreef_speed, "must be > 0 m/s")
+                raise InputError(
+                    f"{at}.disreef_speed", s.disreef_speed, "must be > 0 and at most 300 m/s"
+                )
             previous_fraction = f
         if previous_fraction != 1.0:
             raise InputError(
@@ -194,8 +216,8 @@ class Reefing:
                 "the last stage must open the canopy fully (1.0)",
             )
         cf = self.steady_force_coefficient
-        if not (np.isfinite(cf) and cf > 0):
-            raise InputError("steady_force_coefficient", cf, "must be > 0")
+        if not (np.isfinite(cf) and 0 < cf <= 5.0):
+            raise InputError("steady_force_coefficient", cf, "must be > 0 and at most 5")
 
     @classmethod
     def unreefed(cls, slider: bool = True, signature: ForceSignature | None = None) -> Reefing:
@@ -233,7 +255,9 @@ def load_reefing(path: str | Path) -> Reefing:
             if key == "slider":
                 if not isinstance(v, bool):
                     raise InputError(f"{at}.slider", v, "must be true or false")
-            elif isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            elif isinstance(v, bool) or not isinstance(v, int | float):
+                raise InputError(f"{at}.{key}", v, "must be a number")
+            elif not math.isfinite(v):
                 raise InputError(f"{at}.{key}", v, "must be a finite number")
             values[key] = v if key == "slider" else float(v)
         stages.append(Stage(**values))

@@ -301,12 +301,7 @@ def _trim(
             headwind,
             f"must be a speed between -{MAX_HEADWIND:g} and {MAX_HEADWIND:g} m/s",
         )
-    if not 0.0 <= brake <= system.brakes.max + 1e-12:
-        raise InputError(
-            "brakes_deg",
-            float(np.degrees(brake)),
-            f"must be between 0 and {np.degrees(system.brakes.max):g} (full brakes)",
-        )
+    _check_brake(system, brake)
     grid = np.arange(TRIM_SEARCH[0], TRIM_SEARCH[1] + TRIM_STEP / 2, TRIM_STEP)
     cm = moment_balance(aero, geometry, grid, brake).CM
     falling, rising = _crossings(cm)
@@ -328,6 +323,16 @@ def _trim(
         return float(moment_balance(aero, geometry, a, brake).CM)
 
     roots = [brentq(cm_at, grid[i], grid[i + 1], xtol=1e-12) for i in falling]
+    # An equilibrium without lift is no glide (γ would pass 90°): it is not a trim.
+    lifting = [a for a in roots if float(moment_balance(aero, geometry, a, brake).CL) > 0]
+    if not lifting:
+        raise NoTrimError(
+            f"no gliding trim at brakes {np.degrees(brake):g}° and rigging "
+            f"{np.degrees(geometry.rigging):g}°: the pitching moment balances only at α "
+            + ", ".join(f"{np.degrees(a):.1f}°" for a in roots)
+            + ", where the system gives no lift"
+        )
+    roots = lifting
     unstable = [brentq(cm_at, grid[i], grid[i + 1], xtol=1e-12) for i in rising]
     alpha = roots[0]
     h = 1e-5
@@ -381,6 +386,15 @@ def _trim(
     )
 
 
+def _check_brake(system: System, brake: float) -> None:
+    if not 0.0 <= brake <= system.brakes.max + 1e-12:
+        raise InputError(
+            "brakes_deg",
+            float(np.degrees(brake)),
+            f"must be between 0 and {np.degrees(system.brakes.max):g} (full brakes)",
+        )
+
+
 def rig_for_cl(system: System, CL: float, brake: float = 0.0, altitude: float = 0.0) -> TrimResult:
     """The rigging angle μ that trims `system` at total lift coefficient `CL` (§6.1).
 
@@ -389,7 +403,7 @@ def rig_for_cl(system: System, CL: float, brake: float = 0.0, altitude: float = 
     """
     if not (np.isfinite(CL) and CL > 0):
         raise InputError("cl", CL, "design lift coefficient must be a number > 0")
-
+    _check_brake(system, brake)
     base, geometry = _model(system)
 
     def residual(mu: float) -> float:
