@@ -541,3 +541,139 @@ def test_import_ramair_loads_no_numerics_until_used():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.stdout.strip() == "False", out.stderr
+
+
+# --- outputs that are devices, links or inputs ----------------------------------------------
+def test_an_output_never_replaces_a_device_and_follows_a_link(tmp_path):
+    refused(run_cli("glide", SMALL, "--csv", "/dev/null"), "--csv", "not a regular file")
+    assert Path("/dev/null").is_char_device()
+    target = tmp_path / "target.csv"
+    target.write_text("old\n")
+    link = tmp_path / "link.csv"
+    link.symlink_to(target)
+    assert run_cli("glide", SMALL, "--csv", link).exit_code == 0
+    assert link.is_symlink() and target.read_text().startswith("alpha_deg")
+
+
+def test_an_output_that_is_an_input_is_refused(tmp_path):
+    copy = tmp_path / "sys.toml"
+    copy.write_text(SMALL.read_text())
+    refused(run_cli("glide", copy, "--csv", copy), "--csv", "input of this run")
+    refused(run_cli("report", copy, "-o", copy), "-o", "input of this run")
+    assert copy.read_text() == SMALL.read_text()
+    refused(
+        run_cli("trim", copy, "--csv", tmp_path / "a.png", "--plot", tmp_path / "a.png"),
+        "another output",
+    )
+
+
+# --- analyses without an answer -------------------------------------------------------------
+def test_a_moment_balance_without_lift_is_no_trim(tmp_path):
+    path = tmp_path / "negative.toml"
+    path.write_text(system_text(**{"angle_deg = 3.5": "angle_deg = 44.9"}))
+    line = refused(run_cli("trim", path), status=1)
+    assert "trim" in line
+    result = run_cli("brakes", path, "--steps", "3", "--json")
+    assert result.exit_code == 0
+    for row in json.loads(result.stdout)["rows"]:
+        assert row.get("trimmed", True) is False or row["CL"] > 0
+
+
+def test_rig_with_a_nan_deflection_is_refused():
+    refused(run_cli("rig", STANDARD, "--brakes-deg", "nan"), "--brakes-deg")
+
+
+def test_a_canopy_table_is_used_by_polar_and_checked_by_every_command(tmp_path):
+    path = _write_table(tmp_path, _table_rows())
+    analytic = json.loads(run_cli("polar", SMALL, "--json").stdout)
+    tabled = json.loads(run_cli("polar", path, "--json").stdout)
+    assert tabled["CL"] != pytest.approx(analytic["CL"])
+    sweep = run_cli("sweep", path, "--area", "20,40")
+    assert sweep.exit_code == 0 and "not the measured canopy table" in sweep.stderr
+    rows = _table_rows()
+    rows[2] = (*rows[2][:3], -0.05, rows[2][4])
+    bad = _write_table(tmp_path, rows)
+    for command in (["system"], ["polar"], ["inflate", "--speed", "40", "--altitude", "1000"]):
+        refused(run_cli(command[0], bad, *command[1:]), "canopy.table", "CD")
+
+
+def test_crossed_airfoil_surfaces_are_refused(tmp_path):
+    pts = _clarky_points()
+    n = len(pts) // 2
+    twisted = pts.copy()
+    twisted[:n, 1] = -pts[:n, 1]  # the upper surface folded below the lower
+    path = tmp_path / "twisted.dat"
+    path.write_text("twisted\n" + "\n".join(f"{x:.6f} {y:.6f}" for x, y in twisted) + "\n")
+    refused(run_cli("section", path))
+
+
+@pytest.mark.parametrize(
+    ("extra", "expected"),
+    [
+        ("duration = 1.0\ndt = 2.0", "dt"),
+        ("duration = 1.0\nrecord_every = 1000", "record_every"),
+    ],
+)
+def test_scenario_steps_that_record_nothing_are_refused(tmp_path, extra, expected):
+    path = tmp_path / "s.toml"
+    path.write_text(f'system = "{SMALL}"\n{extra}\n')
+    refused(run_cli("simulate", path, "--out", tmp_path / "o"), expected)
+
+
+@pytest.mark.parametrize(
+    ("reefing", "expected"),
+    [
+        ("[[stages]]\narea_fraction = 1.0\ntau0 = 1e-9", "tau0"),
+        ("[[stages]]\narea_fraction = 1.0\ninflation_time = 1e-9", "inflation_time"),
+        ("[[stages]]\narea_fraction = 1e-300\n[[stages]]\narea_fraction = 1.0\ndisreef_time = 2.0",
+         "area_fraction"),
+        ("[[stages]]\narea_fraction = 0.3\n[[stages]]\narea_fraction = 1.0\ndisreef_time = 1e9",
+         "disreef_time"),
+    ],
+)  # fmt: skip
+def test_reefing_times_and_areas_have_an_envelope(tmp_path, reefing, expected):
+    path = tmp_path / "r.toml"
+    path.write_text(reefing + "\n")
+    refused(
+        run_cli("inflate", MC4, "--speed", "70", "--altitude", "1000", "--reefing", path), expected
+    )
+
+
+def test_a_force_signature_of_tiny_tau_is_refused(tmp_path):
+    (tmp_path / "cf.csv").write_text("tau,CF\n0,0\n1e-30,1.5\n1e-30,1.0\n")
+    path = tmp_path / "r.toml"
+    path.write_text('force_coefficient_table = "cf.csv"\n[[stages]]\narea_fraction = 1.0\n')
+    refused(
+        run_cli("inflate", MC4, "--speed", "70", "--altitude", "1000", "--reefing", path), "tau"
+    )
+
+
+@pytest.mark.parametrize(
+    ("args", "expected"),
+    [
+        (["sweep", STANDARD, "--wing-loading", "1e30"], "--wing-loading"),
+        (["sweep", STANDARD, "--wing-loading", "5", "--ld", "1e-9"], "--ld"),
+        (["sweep", STANDARD, "--area", "1e-30"], "--area"),
+        (["sweep", STANDARD, "--area", "10,100", "--lines-per-area", "1e30"], "--lines-per-area"),
+    ],
+)
+def test_sweeps_keep_to_the_envelope(args, expected):
+    refused(run_cli(*args), expected)
+
+
+def test_floating_point_warnings_do_not_leak_and_others_take_one_line(capsys):
+    import warnings
+
+    import typer
+
+    from ramair.cli.common import reported
+
+    with pytest.raises(typer.Exit) as stop, reported():
+        warnings.warn("a library says something", UserWarning, stacklevel=1)
+        np.log(np.zeros(1))  # RuntimeWarning: divide by zero — not shown
+        raise ValueError("boom")
+    assert stop.value.exit_code == 3
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert lines[0] == "ramair: warning: UserWarning: a library says something"
+    assert lines[-1].startswith("ramair: error: internal error") and "boom" in lines[-1]
+    assert len(lines) == 2 and "divide by zero" not in " ".join(lines)

@@ -325,7 +325,7 @@ class Payload(_Validated):
         self._at_most(10.0, "drag_coefficient")
         self._at_most(MAX_AREA, "drag_area", unit=" m²")
         self._require(
-            "lift_coefficient", abs(self.lift_coefficient) <= 5.0, "must be between -5 and 5"
+            "lift_coefficient", abs(self.lift_coefficient) <= 1.0, "must be between -1 and 1"
         )
 
     def warnings(self) -> list[str]:

@@ -44,6 +44,10 @@ def load(path: Path):
     from ramair.system import load_system
 
     system = load_system(path)
+    if system.canopy.table:
+        from ramair.aero.table import CanopyTable
+
+        CanopyTable.read_csv(system.canopy.table)  # a broken table is refused by every command
     warn(system.warnings())
     return system
 

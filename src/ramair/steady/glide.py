@@ -27,6 +27,9 @@ from ramair.system import G0, System
 #: Bracket of angle of attack (rad) searched for a requested lift coefficient.
 ALPHA_SEARCH = (np.radians(-20.0), np.radians(45.0))
 
+#: The largest wing loading the glide chart takes, kg/m² (Fig 22 spans 2–24).
+MAX_WING_LOADING = 500.0
+
 #: The practical design lift coefficient of current ram-air parachutes (§4.4).
 DESIGN_CL = 0.5
 
@@ -212,10 +215,12 @@ def wing_loading_chart(
     """
     m_s = np.asarray(wing_loading, dtype=float)
     ld = np.asarray(L_D, dtype=float)
-    if np.any(m_s <= 0):
-        raise InputError("wing_loading", m_s.tolist(), "must be > 0 kg/m²")
-    if np.any(ld <= 0):
-        raise InputError("L_D", ld.tolist(), "must be > 0")
+    if not np.all((m_s > 0) & (m_s <= MAX_WING_LOADING)):
+        raise InputError(
+            "wing_loading", m_s.tolist(), f"must be > 0 and at most {MAX_WING_LOADING:g} kg/m²"
+        )
+    if not np.all((ld >= 0.5) & (ld <= 20.0)):
+        raise InputError("L_D", ld.tolist(), "must be from 0.5 to 20")
     if not CL > 0:
         raise InputError("CL", CL, "must be > 0")
     cd = CL / ld[None, :]
