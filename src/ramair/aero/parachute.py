@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ramair.aero.model import ForceCoefficients, SystemCoefficients
-from ramair.aero.section import section_data
+from ramair.aero.section_data import section_data
 from ramair.aero.wing import (
     FlapModel,
     circulation_lift,

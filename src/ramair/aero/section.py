@@ -32,9 +32,9 @@ from numba import njit
 from scipy.linalg import lu_factor, lu_solve
 
 from ramair.aero.airfoils import Airfoil, InletCut, airfoil, inlet_cut, scale_thickness
+from ramair.aero.section_data import SectionData, section_data  # noqa: F401 (re-exported)
 from ramair.errors import AnalysisError, InputError
 from ramair.quantities import Quantity, quantity
-from ramair.system import Canopy
 
 #: Angles of attack (deg) over which a0 and α_ZL are fitted.
 LINEAR_RANGE_DEG = (-4.0, 8.0)
@@ -481,42 +481,3 @@ def named_section(
     if thickness is not None:
         base = scale_thickness(base, thickness)
     return characteristics(base, inlet=inlet, cut_angle=cut_angle, n_panels=n_panels)
-
-
-@dataclass(frozen=True)
-class SectionData:
-    """The section numbers the wing model uses: a0 (1/rad), α_ZL (rad), C_m0 (None if not
-    known), and where they came from."""
-
-    a0: float
-    alpha_zero_lift: float
-    cm0: float | None
-    source: str
-
-
-def section_data(canopy: Canopy) -> SectionData:
-    """a0, α_ZL and C_m0 of a canopy: typed in, or computed from its `section` (cached)."""
-    spec = canopy.section
-    if spec is None:
-        return SectionData(
-            a0=canopy.lift_slope_2d,
-            alpha_zero_lift=canopy.alpha_zero_lift,
-            cm0=canopy.cm0,
-            source="given",
-        )
-    try:
-        ch = named_section(spec.airfoil, spec.thickness, spec.inlet, spec.cut_angle, spec.panels)
-    except InputError as exc:
-        field = {
-            "airfoil": "airfoil",
-            "inlet": "inlet",
-            "thickness": "thickness",
-            "cut_angle_deg": "cut_angle_deg",
-        }.get(exc.field.split(".")[-1], "airfoil")
-        raise InputError(f"canopy.section.{field}", exc.value, exc.allowed) from None
-    return SectionData(
-        a0=ch.a0,
-        alpha_zero_lift=ch.alpha_zero_lift,
-        cm0=ch.cm0,
-        source=f"panel solution: {ch.name}",
-    )

@@ -7,7 +7,7 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from ramair.aero.section import section_data
+from ramair.aero.section_data import section_data
 from ramair.aero.wing import wing_factors
 from ramair.quantities import Quantity, quantity
 from ramair.system import System

@@ -22,7 +22,6 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import RegularGridInterpolator
 
 from ramair.aero.model import AeroModel, ForceCoefficients, SystemCoefficients
 from ramair.aero.parachute import ParachuteAero
@@ -173,6 +172,8 @@ class TableAero:
         t = self.table
         if t.brake.size == 1:
             return np.interp(np.clip(a, t.alpha[0], t.alpha[-1]), t.alpha, values[:, 0])
+        from scipy.interpolate import RegularGridInterpolator  # only for a tabled canopy
+
         f = RegularGridInterpolator((t.alpha, t.brake), values, bounds_error=False, fill_value=None)
         a_c = np.clip(a, t.alpha[0], t.alpha[-1])
         d_c = np.clip(d, t.brake[0], t.brake[-1])

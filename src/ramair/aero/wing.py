@@ -11,7 +11,7 @@ import numpy as np
 
 from ramair.aero.lifting_line import solve_lifting_line
 from ramair.aero.model import ForceCoefficients, SystemCoefficients
-from ramair.aero.section import section_data
+from ramair.aero.section_data import section_data
 from ramair.system import Brakes, Canopy
 
 

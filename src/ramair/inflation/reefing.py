@@ -175,7 +175,7 @@ class Reefing:
             ):
                 v = getattr(s, key)
                 if v is not None and not (np.isfinite(v) and least <= v <= most):
-                    raise InputError(f"{at}.{key}", v, f"must be from {least:g} to {most:g}")
+                    raise InputError(f"{at}.{key}", v, f"must be > 0: from {least:g} to {most:g}")
             if s.tau0 is not None and s.inflation_time is not None:
                 raise InputError(f"{at}.tau0", s.tau0, "give tau0 or inflation_time, not both")
             triggers = (s.disreef_time is not None) + (s.disreef_speed is not None)
