@@ -18,8 +18,9 @@ from ramair.cli.common import (
     output_folder,
     plots,
     print_json,
+    quantity_table,
+    rows_table,
     show,
-    text_table,
     title,
     warn,
     write_csv,
@@ -60,7 +61,7 @@ def simulate_cmd(
     """
     import numpy as np
 
-    from ramair.dynamics.history import columns, key_figures
+    from ramair.dynamics.history import KeyFigures, columns, key_figures
     from ramair.dynamics.integrate import NOT_FINITE, TUMBLING
     from ramair.dynamics.scenario import load_scenario, run_scenario
     from ramair.files import atomic_paths
@@ -98,24 +99,8 @@ def simulate_cmd(
     if json_out:
         print_json(data)
         return
-    rows = (
-        ("start: u, w", f"{fig.start['u']:.2f}, {fig.start['w']:.2f}", "m/s"),
-        (
-            "start: α, θ, γ",
-            f"{fig.start['alpha_deg']:.1f}, {fig.start['theta_deg']:.1f}, "
-            f"{fig.start['gamma_deg']:.1f}",
-            "deg",
-        ),
-        ("minimum w after the first input", f"{fig.min_w:.2f} at {fig.min_w_time:.2f} s", "m/s"),
-        ("u at minimum w", f"{fig.u_at_min_w:.2f}", "m/s"),
-        ("height lost to minimum w", f"{fig.height_loss_to_min_w:.1f}", "m"),
-        ("largest θ", f"{fig.max_theta_deg:.1f} at {fig.max_theta_time:.2f} s", "deg"),
-        ("smallest θ", f"{fig.min_theta_deg:.1f}", "deg"),
-        ("largest α", f"{fig.max_alpha_deg:.1f}", "deg"),
-        ("end: u, w", f"{fig.end['u']:.2f}, {fig.end['w']:.2f}", "m/s"),
-    )
     show(
-        text_table(f"{sc.name} — {fig.status}", rows),
+        quantity_table(f"{sc.name} — {fig.status}", fig.to_dict(), KeyFigures.QUANTITIES),
         f"time history: {csv_file}; plot: {png_file}",
     )
 
@@ -140,9 +125,8 @@ def modes_cmd(
     json_out: JsonFlag = False,
 ) -> None:
     """Linear modes about the trimmed glide: period, damping, time to half (§7–8)."""
-    from rich.table import Table
-
     from ramair.dynamics.model import DynamicsModel
+    from ramair.dynamics.modes import Mode
     from ramair.dynamics.modes import modes as linear_modes
 
     check_altitude(altitude)
@@ -153,21 +137,10 @@ def modes_cmd(
     if json_out:
         print_json(result.to_dict())
         return
-    table = Table(title=title(system.name, f"Modes at brakes {brakes_deg:g}°, {altitude:g} m"))
-    for col in ("mode", "eigenvalue", "period (s)", "damping ratio", "t½ / t×2 (s)"):
-        table.add_column(col, justify="right")
-    for m in result.modes:
-        lam = m.eigenvalue
-        half = (
-            f"{m.time_to_half_s:.2f}"
-            if m.time_to_half_s
-            else (f"×2 in {m.time_to_double_s:.2f}" if m.time_to_double_s else "—")
+    show(
+        rows_table(
+            title(system.name, f"Modes at brakes {brakes_deg:g}°, {altitude:g} m"),
+            [m.to_row() for m in result.modes],
+            Mode.COLUMNS,
         )
-        table.add_row(
-            m.name,
-            f"{lam.real:.3f} ± {abs(lam.imag):.3f}i",
-            f"{m.period_s:.2f}" if m.period_s else "—",
-            f"{m.damping_ratio:.3f}",
-            half,
-        )
-    show(table)
+    )

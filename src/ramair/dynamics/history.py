@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 from ramair.dynamics.eom import PHI, PSI, THETA, P, Q, R, U, W, X, Z, body_to_earth
 from ramair.dynamics.integrate import TimeHistory
+from ramair.quantities import Quantity, quantity
 
 COLUMNS = (
     "t",
@@ -87,6 +89,24 @@ class KeyFigures:
     height_loss_to_min_w: float
     first_input_time: float | None
     status: str
+
+    QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
+        quantity("start.u", "start: horizontal speed u", "m/s", 2),
+        quantity("start.w", "start: rate of descent w", "m/s", 2),
+        quantity("start.alpha_deg", "start: angle of attack α", "deg", 1),
+        quantity("start.theta_deg", "start: payload angle θ", "deg", 1),
+        quantity("start.gamma_deg", "start: glide angle γ", "deg", 1),
+        quantity("min_w", "minimum w after the first input", "m/s", 2),
+        quantity("min_w_time", "… reached at", "s", 2),
+        quantity("u_at_min_w", "u at minimum w", "m/s", 2),
+        quantity("height_loss_to_min_w", "height lost to minimum w", "m", 1),
+        quantity("max_theta_deg", "largest θ", "deg", 1),
+        quantity("max_theta_time", "… reached at", "s", 2),
+        quantity("min_theta_deg", "smallest θ", "deg", 1),
+        quantity("max_alpha_deg", "largest α", "deg", 1),
+        quantity("end.u", "end: horizontal speed u", "m/s", 2),
+        quantity("end.w", "end: rate of descent w", "m/s", 2),
+    )
 
     def to_dict(self) -> dict:
         return dict(self.__dict__)

@@ -14,6 +14,7 @@ to the set holding most of its (scaled) magnitude and named:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -21,6 +22,7 @@ from ramair.dynamics.eom import PHI, THETA, P, Q, R, U, V, W
 from ramair.dynamics.equilibrium import trimmed_state
 from ramair.dynamics.model import DynamicsModel
 from ramair.errors import InputError
+from ramair.quantities import Quantity, quantity
 
 STATES = (PHI, THETA, U, V, W, P, Q, R)
 LONGITUDINAL = (THETA, U, W, Q)
@@ -37,6 +39,29 @@ class Mode:
     damping_ratio: float
     time_to_half_s: float | None  # ln 2/(−σ) if it decays
     time_to_double_s: float | None  # ln 2/σ if it grows
+
+    COLUMNS: ClassVar[tuple[Quantity, ...]] = (
+        quantity("name", "mode"),
+        quantity("eigenvalue_text", "eigenvalue"),
+        quantity("period_s", "period", "s", 2),
+        quantity("damping_ratio", "damping ratio", "", 3),
+        quantity("halving_text", "t½ / t×2", "s"),
+    )
+
+    def to_row(self) -> dict:
+        """`to_dict` with the eigenvalue as σ ± ωi and the time to half (or ×2 to double)."""
+        lam = self.eigenvalue
+        if self.time_to_half_s:
+            halving = f"{self.time_to_half_s:.2f}"
+        elif self.time_to_double_s:
+            halving = f"×2 in {self.time_to_double_s:.2f}"
+        else:
+            halving = "—"
+        return {
+            **self.to_dict(),
+            "eigenvalue_text": f"{lam.real:.3f} ± {abs(lam.imag):.3f}i",
+            "halving_text": halving,
+        }
 
     def to_dict(self) -> dict:
         return {
