@@ -125,6 +125,9 @@ def test_an_unwritable_output_is_refused_before_any_work(tmp_path):
 
 
 # --- wrong types in files -------------------------------------------------------------------
+WIND = "duration = 2.0\n[wind]\n"
+
+
 @pytest.mark.parametrize(
     ("extra", "expected"),
     [
@@ -137,6 +140,18 @@ def test_an_unwritable_output_is_refused_before_any_work(tmp_path):
         ("duration = 2.0\nwind = 5", "wind"),
         ("duration = 2.0\n[[controls]]\nstart = 1.0\nto_deg = 90.0\nside = 5", "side"),
         ('duration = 2.0\n[[controls]]\nstart = 1.0\nto_deg = "90"', "to_deg"),
+        (
+            WIND + "altitude = 5\nspeed = [1.0, 2.0]\ndirection_from_deg = [0.0, 0.0]",
+            "wind.altitude",
+        ),
+        (
+            WIND + 'altitude = [0.0, 1e3]\nspeed = ["x", 2.0]\ndirection_from_deg = [0, 0]',
+            "wind.speed",
+        ),
+        (WIND + "altitude = [0.0, 1e3]\nspeed = [nan, 2.0]\ndirection_from_deg = [0, 0]", "finite"),
+        (WIND + "altitude = [0.0, 1000.0]\nspeed = [1.0, 2.0]", "direction_from_deg"),
+        ("duration = 1.0\ndt = 2.0", "dt"),  # no step at all
+        ("duration = 1.0\nrecord_every = 1000", "record_every"),  # nothing recorded
     ],
 )
 def test_scenario_values_of_the_wrong_type(tmp_path, extra, expected):
@@ -163,21 +178,6 @@ def test_gusts_with_bad_vectors_or_non_finite_values(tmp_path, gust, expected):
         text = text.replace("start = 0.5\n", "", 1)
     path = tmp_path / "gust.toml"
     path.write_text(text)
-    refused(run_cli("simulate", path, "--out", tmp_path / "o"), expected)
-
-
-@pytest.mark.parametrize(
-    ("wind", "expected"),
-    [
-        ("altitude = 5\nspeed = [1.0, 2.0]\ndirection_from_deg = [0.0, 0.0]", "wind.altitude"),
-        ('altitude = [0.0, 1000.0]\nspeed = ["x", 2.0]\ndirection_from_deg = [0, 0]', "wind.speed"),
-        ("altitude = [0.0, 1000.0]\nspeed = [nan, 2.0]\ndirection_from_deg = [0, 0]", "finite"),
-        ("altitude = [0.0, 1000.0]\nspeed = [1.0, 2.0]", "direction_from_deg"),
-    ],
-)
-def test_winds_with_bad_lists(tmp_path, wind, expected):
-    path = tmp_path / "wind.toml"
-    path.write_text(f'system = "{SMALL}"\nduration = 2.0\n[wind]\n{wind}\n')
     refused(run_cli("simulate", path, "--out", tmp_path / "o"), expected)
 
 
@@ -605,19 +605,6 @@ def test_crossed_airfoil_surfaces_are_refused(tmp_path):
     path = tmp_path / "twisted.dat"
     path.write_text("twisted\n" + "\n".join(f"{x:.6f} {y:.6f}" for x, y in twisted) + "\n")
     refused(run_cli("section", path))
-
-
-@pytest.mark.parametrize(
-    ("extra", "expected"),
-    [
-        ("duration = 1.0\ndt = 2.0", "dt"),
-        ("duration = 1.0\nrecord_every = 1000", "record_every"),
-    ],
-)
-def test_scenario_steps_that_record_nothing_are_refused(tmp_path, extra, expected):
-    path = tmp_path / "s.toml"
-    path.write_text(f'system = "{SMALL}"\n{extra}\n')
-    refused(run_cli("simulate", path, "--out", tmp_path / "o"), expected)
 
 
 @pytest.mark.parametrize(

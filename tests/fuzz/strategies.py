@@ -22,6 +22,7 @@ from pathlib import Path
 import tomli_w
 from hypothesis import strategies as st
 
+from ramair.dynamics.scenario import TOP_KEYS as SCENARIO_TOP_KEYS
 from tests.fuzz.contract import EXAMPLES, NONFINITE
 
 # --- scalars -----------------------------------------------------------------------------
@@ -436,19 +437,7 @@ def system_command(draw, system_file: Path, folder: Path, commands=tuple(SYSTEM_
 
 # --- scenario files ----------------------------------------------------------------------
 SCENARIO_SCHEMA: dict[tuple, list[str]] = {
-    (): [
-        "name",
-        "system",
-        "altitude",
-        "duration",
-        "dt",
-        "record_every",
-        "initial",
-        "controls",
-        "gusts",
-        "wind",
-        "outputs",
-    ],
+    (): sorted(SCENARIO_TOP_KEYS),
     ("initial",): ["brakes_deg", "heading_deg"],
     ("controls", 0): ["start", "duration", "to_deg", "side"],
     ("gusts", 0): ["kind", "start", "duration", "velocity", "rise"],
