@@ -664,3 +664,13 @@ def test_floating_point_warnings_do_not_leak_and_others_take_one_line(capsys):
     assert lines[0] == "ramair: warning: UserWarning: a library says something"
     assert lines[-1].startswith("ramair: error: internal error") and "boom" in lines[-1]
     assert len(lines) == 2 and "divide by zero" not in " ".join(lines)
+
+
+def test_huge_airfoil_coordinates_and_table_values_are_refused(tmp_path):
+    pts = _clarky_points()
+    path = tmp_path / "huge.dat"
+    path.write_text("huge\n" + "\n".join(f"{x * 1e300:.6e} {y * 1e300:.6e}" for x, y in pts))
+    refused(run_cli("section", path), "finite numbers within")
+    rows = _table_rows()
+    rows[0] = (*rows[0][:2], 1e300, *rows[0][3:])
+    refused(run_cli("modes", _write_table(tmp_path, rows)), "canopy.table", "line 2", "±10")

@@ -134,6 +134,10 @@ def _normalise(name: str, pts: np.ndarray) -> Airfoil:
     return Airfoil(name=name, x=x, y=y)
 
 
+#: Largest coordinate a `.dat` file may give (chords, or millimetres of a drawing).
+MAX_COORDINATE = 1e6
+
+
 def parse_dat(text: str, source: str = "airfoil") -> Airfoil:
     """An airfoil from the text of a Selig- or Lednicer-format `.dat` file."""
     lines = [ln.strip() for ln in text.splitlines()]
@@ -171,8 +175,10 @@ def parse_dat(text: str, source: str = "airfoil") -> Airfoil:
             )
         upper, lower = body[:n_up], body[n_up:]
         pts = np.vstack([upper[::-1], lower[1:] if np.allclose(lower[0], upper[0]) else lower])
-    if not np.all(np.isfinite(pts)):
-        raise InputError(source, "nan", "coordinates must be finite numbers")
+    if not np.all(np.isfinite(pts)) or np.any(np.abs(pts) > MAX_COORDINATE):
+        raise InputError(
+            source, name or source, f"coordinates must be finite numbers within ±{MAX_COORDINATE:g}"
+        )
     # A point repeated at once (as some exports write the leading edge) adds no panel.
     keep = np.concatenate([[True], np.any(np.abs(np.diff(pts, axis=0)) > 1e-12, axis=1)])
     pts = pts[keep]

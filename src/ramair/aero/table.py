@@ -73,6 +73,12 @@ class CanopyTable:
                 raise InputError(
                     "canopy.table", str(path), f"line {k}: every value must be finite (no nan, inf)"
                 )
+            if not (abs(a) <= 180.0 and abs(d) <= 180.0 and all(abs(v) <= 10.0 for v in vals)):
+                raise InputError(
+                    "canopy.table",
+                    str(path),
+                    f"line {k}: angles must be within ±180° and CL, CD, Cm within ±10",
+                )
             if vals[1] < 0:
                 raise InputError(
                     "canopy.table", str(path), f"line {k}: CD = {vals[1]:g} must be >= 0"
