@@ -470,9 +470,8 @@ def test_markup_and_emoji_codes_in_names_are_printed_as_written(tmp_path):
 def test_option_values_are_echoed_without_emoji_or_float_noise():
     line = refused(run_cli("sweep", STANDARD, "--aspect-ratio", "2:smile:3"))
     assert ":smile:" in line and "😄" not in line
-    line = refused(run_cli("trim", STANDARD, "--rigging-deg", "45.0000000000001"))
-    assert "45.0000000000001" in line or "45.0" in line
-    assert "0000000000001" not in line.replace("45.0000000000001", "")
+    line = refused(run_cli("trim", STANDARD, "--rigging-deg", "45.00001"))
+    assert "--rigging-deg = 45.00001:" in line
 
 
 def test_errors_from_a_file_echo_degrees_without_conversion_noise(tmp_path):
@@ -674,3 +673,80 @@ def test_huge_airfoil_coordinates_and_table_values_are_refused(tmp_path):
     rows = _table_rows()
     rows[0] = (*rows[0][:2], 1e300, *rows[0][3:])
     refused(run_cli("modes", _write_table(tmp_path, rows)), "canopy.table", "line 2", "±10")
+
+
+# --- found in review ------------------------------------------------------------------------
+def test_a_non_finite_step_is_refused_and_no_csv_of_nan_is_left(tmp_path):
+    out = tmp_path / "p.csv"
+    refused(run_cli("polar", SMALL, "--alpha-step-deg", "inf", "--csv", out), "--alpha-step-deg")
+    assert not out.exists()
+
+
+def test_outputs_never_overwrite_the_files_a_system_or_scenario_names(tmp_path):
+    path = _write_table(tmp_path, _table_rows())
+    table = tmp_path / "wing.csv"
+    before = table.read_text()
+    refused(run_cli("glide", path, "--csv", table), "--csv", "input of this run")
+    assert table.read_text() == before
+    scenario = tmp_path / "run.csv"  # a scenario whose CSV would land on itself
+    scenario.write_text(f'system = "{path}"\nduration = 1.0\n')
+    refused(run_cli("simulate", scenario, "--out", tmp_path), "--out", "input of this run")
+    assert scenario.read_text().startswith("system =")
+    (tmp_path / "o" / "flare.csv").mkdir(parents=True)
+    flare = tmp_path / "flare.toml"
+    flare.write_text(f'system = "{SMALL}"\nduration = 1.0\n')
+    refused(run_cli("simulate", flare, "--out", tmp_path / "o"), "--out", "not a file")
+
+
+def test_a_broken_link_as_the_output_folder_is_refused_up_front(tmp_path):
+    link = tmp_path / "dl"
+    link.symlink_to(tmp_path / "nowhere")
+    refused(run_cli("simulate", FLARE, "--out", link), "--out", "broken")
+    refused(run_cli("reproduce", "--out", link), "--out", "broken")
+
+
+def test_the_report_keeps_the_limits_of_inflate(tmp_path):
+    out = tmp_path / "r.html"
+    args = ("report", SMALL, "-o", out, "--deploy-altitude", "1000")
+    refused(run_cli(*args, "--deploy-speed", "1e6"), "--deploy-speed", "250")
+    refused(run_cli("report", SMALL, "-o", out, "--reefing", ARS_REEFING), "--reefing")
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("extra", "option"),
+    [
+        (["--area", "20,40", "--ld", "3"], "--ld"),
+        (["--area", "20,40", "--altitude", "400"], "--altitude"),
+        (["--wing-loading", "5", "--inlet", "0.1"], "--inlet"),
+        (["--aspect-ratio", "2,3", "--length-ratio", "0.6", "--lines-per-area", "1"], "--lines"),
+    ],
+)
+def test_sweep_options_of_another_kind_are_refused_not_ignored(extra, option):
+    refused(run_cli("sweep", STANDARD, *extra), option, "applies only")
+
+
+def test_the_ends_of_an_allowed_range_are_allowed():
+    assert run_cli("trim", STANDARD, "--rigging-deg", "45", "--json").exit_code in (0, 1)
+    assert run_cli("section", "clarky", "--thickness", "0.6", "--json").exit_code == 0
+
+
+def test_a_glide_beyond_the_stall_warns():
+    result = run_cli("glide", STANDARD, "--alpha-deg", "30")
+    assert result.exit_code == 0 and "beyond the stall" in result.stderr
+
+
+def test_a_brake_sweep_into_a_strong_wind_warns_once():
+    result = run_cli("brakes", STANDARD, "--headwind", "100")
+    assert result.exit_code == 0
+    lines = [ln for ln in result.stderr.splitlines() if "no penetration" in ln]
+    assert lines == [
+        "ramair: warning: no penetration into the 100 m/s head wind at brakes 0° to 90°: "
+        "the system drifts back"
+    ]
+
+
+def test_a_scenario_column_named_twice_is_refused(tmp_path):
+    path = tmp_path / "twice.toml"
+    path.write_text(f'system = "{SMALL}"\nduration = 1.0\noutputs = ["t", "t"]\n')
+    refused(run_cli("simulate", path, "--out", tmp_path / "o"), "outputs", "twice")

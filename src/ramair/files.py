@@ -128,6 +128,8 @@ def check_output_folder(path: str | Path, field: str = "--out") -> Path:
     """Refuse an output folder before any work: it must be a folder or not exist yet (it is
     created when the results are written), and its nearest existing parent writable."""
     path = Path(path)
+    if path.is_symlink() and not path.exists():
+        raise InputError(field, str(path), "is a link to nothing (a broken symbolic link)")
     if path.exists() and not path.is_dir():
         raise InputError(field, str(path), "is a file; give a folder")
     existing = path

@@ -158,14 +158,14 @@ class SectionSpec(_Validated):
         if self.thickness is not None:
             self._require(
                 "thickness",
-                0.02 <= self.thickness < 0.6,
+                0.02 <= self.thickness <= 0.6,
                 "must be a fraction of chord from 0.02 to 0.6 (the panel solver's envelope)",
             )
         if self.inlet is not None:
             self._require("inlet", 0 < self.inlet < 0.5, "must be a fraction of chord in (0, 0.5)")
         self._require(
             "cut_angle",
-            abs(self.cut_angle) < math.radians(60.0),
+            abs(self.cut_angle) <= math.radians(60.0) + 1e-12,
             "must be between -60 and 60 degrees",
         )
         self._require("panels", 20 <= self.panels <= 2000, "must be a whole number from 20 to 2000")
@@ -379,7 +379,7 @@ class Rigging(_Validated):
     def __post_init__(self) -> None:
         self._require(
             "angle",
-            abs(self.angle) < math.radians(MAX_RIGGING_DEG),
+            abs(self.angle) <= math.radians(MAX_RIGGING_DEG) + 1e-12,
             f"must be between -{MAX_RIGGING_DEG:g} and {MAX_RIGGING_DEG:g} degrees",
         )
 

@@ -281,8 +281,8 @@ def scale_thickness(section: Airfoil, thickness: float, keep_camber: bool = Fals
     (§2.1: "the Clark Y section with a section depth of typically 18 % chord").
     With `keep_camber`, only the thickness about the camber line is scaled.
     """
-    if not 0 < thickness < 0.6:
-        raise InputError("thickness", thickness, "must be a fraction of chord in (0, 0.6)")
+    if not 0 < thickness <= 0.6:
+        raise InputError("thickness", thickness, "must be a fraction of chord in (0, 0.6]")
     k = thickness / section.max_thickness
     label = f"{section.name} at {100 * thickness:.3g} %"
     if not keep_camber:

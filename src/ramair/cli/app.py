@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version
 from typing import Annotated
 
 import typer
@@ -29,17 +28,11 @@ app = typer.Typer(
 )
 
 
-def package_version() -> str:
-    """The installed version (from pyproject.toml, through the package metadata)."""
-    try:
-        return version("ramair")
-    except PackageNotFoundError:
-        return "unknown (not installed)"
-
-
 def _print_version(value: bool) -> None:
     if value:
-        print(f"ramair {package_version()}")
+        import ramair
+
+        print(f"ramair {ramair.__version__}")
         raise typer.Exit()
 
 

@@ -21,7 +21,7 @@ from rich.table import Table
 from rich.text import Text
 
 from ramair.errors import AnalysisError, InputError, RamairError
-from ramair.files import atomic_path, check_output_file, check_output_folder
+from ramair.files import atomic_path, check_output_file
 from ramair.quantities import Quantity
 
 # Piped output gets a fixed, generous width so wide tables do not wrap their numbers. User
@@ -71,9 +71,7 @@ def _contract(options: Mapping[str, str] | None) -> Iterator[None]:
         field = (options or {}).get(exc.field, exc.field)
         shown = exc if field == exc.field else InputError(field, exc.value, exc.allowed)
         fail(f"{shown}", BAD_INPUT)
-    except AnalysisError as exc:
-        fail(f"{exc}", FAILED)
-    except RamairError as exc:
+    except RamairError as exc:  # AnalysisError and its kind: no answer
         fail(f"{exc}", FAILED)
     except MemoryError:
         fail("out of memory: ask for fewer points, steps or trajectories", FAILED)
@@ -167,9 +165,30 @@ def check_outputs(inputs: tuple[Path | None, ...] = (), **paths: Path | None) ->
         seen.append(Path(path).absolute())
 
 
-def output_folder(path: Path, option: str = "--out") -> Path:
-    """Check an output folder before any work; it is created only when results are written."""
-    return check_output_folder(path, option)
+def load(path: Path):
+    """Read a system file — and the canopy table it names, so that a broken table is refused
+    by every command — and print its warnings (values merely unusual) on stderr."""
+    from ramair.system import load_system
+
+    system = load_system(path)
+    if system.canopy.table:
+        from ramair.aero.table import CanopyTable
+
+        CanopyTable.read_csv(system.canopy.table)
+    warn(system.warnings())
+    return system
+
+
+def inputs_of(file: Path | None, system=None) -> tuple[Path, ...]:
+    """The files a run reads: the system file and the canopy table and section it names."""
+    found = [file] if file is not None else []
+    if system is not None:
+        if system.canopy.table:
+            found.append(Path(system.canopy.table))
+        section = system.canopy.section
+        if section is not None and section.airfoil.lower().endswith(".dat"):
+            found.append(Path(section.airfoil))
+    return tuple(found)
 
 
 # --- numbers and values --------------------------------------------------------------------
@@ -232,6 +251,7 @@ def write_csv(path: Path | None, rows: Sequence[Mapping[str, Any]], option: str 
     """Write rows atomically: either the whole file appears or none."""
     if path is None or not rows:
         return
+    finite(list(rows))
     keys = list(dict.fromkeys(k for r in rows for k in r))
     with atomic_path(path, field=option) as tmp, tmp.open("w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=keys, restval="")

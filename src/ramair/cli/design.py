@@ -18,6 +18,8 @@ from ramair.cli.common import (
     command,
     finite,
     in_range,
+    inputs_of,
+    load,
     parse_values,
     plot_option,
     plots,
@@ -37,19 +39,6 @@ MAX_POLAR_POINTS = 10_000
 #: Largest number of values on one axis of a design sweep, and of points in an A × R/b grid.
 MAX_SWEEP_VALUES = 1_000
 MAX_GRID_POINTS = 250_000
-
-
-def load(path: Path):
-    """Read a system file and print its warnings (values merely unusual) on stderr."""
-    from ramair.system import load_system
-
-    system = load_system(path)
-    if system.canopy.table:
-        from ramair.aero.table import CanopyTable
-
-        CanopyTable.read_csv(system.canopy.table)  # a broken table is refused by every command
-    warn(system.warnings())
-    return system
 
 
 @command(app, "polar")
@@ -79,8 +68,8 @@ def polar_cmd(
 
     in_range("--alpha-min-deg", alpha_min_deg, *POLAR_ALPHA_DEG, " deg")
     in_range("--alpha-max-deg", alpha_max_deg, *POLAR_ALPHA_DEG, " deg")
-    if not alpha_step_deg > 0:
-        raise InputError("--alpha-step-deg", alpha_step_deg, "must be > 0")
+    if not 0 < alpha_step_deg <= 180.0:
+        raise InputError("--alpha-step-deg", alpha_step_deg, "must be > 0 and at most 180")
     if not alpha_max_deg >= alpha_min_deg:
         raise InputError("--alpha-max-deg", alpha_max_deg, "must be >= --alpha-min-deg")
     n = math.floor((alpha_max_deg - alpha_min_deg) / alpha_step_deg + 1e-9) + 1
@@ -90,8 +79,8 @@ def polar_cmd(
             alpha_step_deg,
             f"gives {n:,} angles; at most {MAX_POLAR_POINTS:,} (take a larger step)",
         )
-    check_outputs((file,), csv=csv_path)
     system = load(file)
+    check_outputs(inputs_of(file, system), csv=csv_path)
     alpha = np.radians(alpha_min_deg + alpha_step_deg * np.arange(n))
     if wing_alone and system.canopy.table:
         raise InputError(
@@ -126,8 +115,8 @@ def breakdown_cmd(
     """Where the drag comes from at a design CL (the tables of §4.5)."""
     from ramair.steady.design import DragBreakdown, drag_breakdown
 
-    check_outputs((file,), csv=csv_path)
     system = load(file)
+    check_outputs(inputs_of(file, system), csv=csv_path)
     result = drag_breakdown(system, cl)
     rows = result.records()
     write_csv(csv_path, rows)
@@ -157,6 +146,7 @@ def breakdown_cmd(
         "canopy.aspect_ratio": "--aspect-ratio",
         "lines.length_ratio": "--length-ratio",
         "lines.per_area": "--lines-per-area",
+        "lines_per_area": "--lines-per-area",
         "wing_loading": "--wing-loading",
         "L_D": "--ld",
     },
@@ -201,7 +191,13 @@ def sweep_cmd(
         ),
     ] = None,
     cl: Annotated[float, typer.Option("--cl", help="Design lift coefficient.")] = 0.5,
-    altitude: Annotated[float, typer.Option(help="Altitude for --wing-loading, m (ISA).")] = 0.0,
+    altitude: Annotated[
+        float | None,
+        typer.Option(
+            help="Altitude for --wing-loading, m (ISA, -1000 to 30000) [default: 0].",
+            show_default=False,
+        ),
+    ] = None,
     json_out: JsonFlag = False,
     csv_path: CsvPath = None,
 ) -> None:
@@ -210,7 +206,6 @@ def sweep_cmd(
     Exactly one of: --aspect-ratio with --length-ratio; --area; --wing-loading. A list is
     2,2.5,3 or start:stop:count, at most 1,000 values (250,000 points in an A × R/b grid).
     """
-    check_altitude(altitude)
     n = MAX_SWEEP_VALUES
     A = parse_values("--aspect-ratio", aspect_ratio, n)
     Rb = parse_values("--length-ratio", length_ratio, n)
@@ -233,6 +228,16 @@ def sweep_cmd(
             ", ".join(kinds) or "nothing",
             "choose one: --aspect-ratio with --length-ratio, --area, or --wing-loading",
         )
+    # Options of one kind of sweep are refused with another, rather than ignored.
+    for option, value, kind in (
+        ("--ld", ld, "wing-loading"),
+        ("--altitude", altitude, "wing-loading"),
+        ("--inlet", inlet, "area"),
+        ("--lines-per-area", lines_per_area, "area"),
+    ):
+        if value is not None and kinds != [kind]:
+            raise InputError(option, value, f"applies only to the --{kind} sweep")
+    altitude = check_altitude(0.0 if altitude is None else altitude)
     if kinds == ["grid"]:
         if A is None or Rb is None:
             raise InputError(
@@ -247,8 +252,8 @@ def sweep_cmd(
                 f"with --length-ratio gives {A.size * Rb.size:,} points; "
                 f"at most {MAX_GRID_POINTS:,}",
             )
-    check_outputs((file,), csv=csv_path)
     system = load(file)
+    check_outputs(inputs_of(file, system), csv=csv_path)
     if system.canopy.table and kinds != ["wing-loading"]:
         warn(
             [
@@ -346,7 +351,6 @@ def _sweep_wing_loading(system, wl, lds, cl, altitude, json_out, csv_path) -> No
     app,
     "section",
     options={
-        "canopy.section.airfoil": "NAME",
         "canopy.section.thickness": "--thickness",
         "canopy.section.inlet": "--inlet",
         "canopy.section.cut_angle_deg": "--cut-angle-deg",
@@ -364,7 +368,7 @@ def section_cmd(
     ],
     thickness: Annotated[
         float | None,
-        typer.Option(help="Scale the ordinates to this maximum thickness t/c (0 to 0.6)."),
+        typer.Option(help="Scale the ordinates to this maximum thickness t/c (0.02 to 0.6)."),
     ] = None,
     inlet: Annotated[
         float | None,
@@ -389,7 +393,7 @@ def section_cmd(
     SectionSpec(name, thickness, inlet, math.radians(cut_angle_deg), panels)
     check_outputs((Path(name),), csv=csv_path, plot=plot)
     ch = named_section(name, thickness, inlet, math.radians(cut_angle_deg), panels)
-    data = ch.to_dict()
+    data = finite(ch.to_dict())  # before any file is written
     if plot is not None:
         plots().save_figure(plots().section_figure(ch), plot)
     write_csv(csv_path, ch.records())

@@ -15,7 +15,7 @@ from ramair.cli.common import (
     check_altitude,
     command,
     finite,
-    output_folder,
+    load,
     plots,
     print_json,
     quantity_table,
@@ -25,8 +25,8 @@ from ramair.cli.common import (
     warn,
     write_csv,
 )
-from ramair.cli.design import load
-from ramair.errors import AnalysisError
+from ramair.errors import AnalysisError, InputError
+from ramair.files import check_output_folder
 
 
 @command(app, "simulate")
@@ -66,9 +66,16 @@ def simulate_cmd(
     from ramair.dynamics.scenario import load_scenario, run_scenario
     from ramair.files import atomic_paths
 
-    output_folder(out_dir)
+    check_output_folder(out_dir, "--out")
     sc = load_scenario(scenario)
     warn(sc.system.warnings())
+    for suffix in ("", ".partial"):
+        for ext in (".csv", ".png"):
+            target = out_dir / f"{Path(scenario).stem}{suffix}{ext}"
+            if target.is_dir() or (target.exists() and not target.is_file()):
+                raise InputError("--out", str(out_dir), f"{target.name} there is not a file")
+            if target.exists() and any(f.exists() and target.samefile(f) for f in sc.files):
+                raise InputError("--out", str(out_dir), f"{target.name} is an input of this run")
     history = run_scenario(sc)
     diverged = int(history.status[0]) in (NOT_FINITE, TUMBLING)
     stem = Path(scenario).stem + (".partial" if diverged else "")

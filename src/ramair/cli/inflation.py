@@ -14,6 +14,9 @@ from ramair.cli.common import (
     SystemFile,
     check_outputs,
     command,
+    finite,
+    inputs_of,
+    load,
     plot_option,
     plots,
     print_json,
@@ -24,11 +27,9 @@ from ramair.cli.common import (
     warn,
     write_csv,
 )
-from ramair.cli.design import load
 from ramair.errors import InputError
 
-#: Snatch speeds an opening may start at, m/s, and the RK4 steps per stage allowed.
-MAX_SNATCH_SPEED = 250.0
+#: RK4 steps per stage allowed.
 STEPS = (10, 100_000)
 METHODS = ("cf", "added-mass")
 
@@ -46,9 +47,7 @@ METHODS = ("cf", "added-mass")
 )
 def inflate_cmd(
     file: SystemFile,
-    speed: Annotated[
-        float, typer.Option(help=f"Snatch speed at line stretch, m/s (up to {MAX_SNATCH_SPEED:g}).")
-    ],
+    speed: Annotated[float, typer.Option(help="Snatch speed at line stretch, m/s (up to 250).")],
     altitude: Annotated[float, typer.Option(help="Altitude at line stretch, m (ISA, 0 to 25000).")],
     angle_deg: Annotated[
         float, typer.Option(help="Flight-path angle below the horizontal, deg (0 level, 90 down).")
@@ -96,15 +95,14 @@ def inflate_cmd(
         raise InputError(
             "--steps", steps, f"must be a whole number from {STEPS[0]} to {STEPS[1]:,}"
         )
-    if not speed <= MAX_SNATCH_SPEED:
-        raise InputError("--speed", speed, f"must be at most {MAX_SNATCH_SPEED:g} m/s")
     if free and reefing:
-        raise InputError("--free", True, "applies only without --reefing (stages say their own)")
-    check_outputs((file, reefing), csv=csv_path, plot=plot)
+        raise InputError("--free", None, "applies only without --reefing (stages say their own)")
     deployment = Deployment(speed, altitude, math.radians(angle_deg))
     system = load(file)
     schedule = load_reefing(reefing) if reefing else Reefing.unreefed(slider=not free)
+    check_outputs((*inputs_of(file, system), *schedule.files), csv=csv_path, plot=plot)
     result = inflate(system, deployment, method, schedule, steps=steps)
+    finite(result.to_dict())  # before any file is written
     cols = result.history.columns(result.mass)
     write_csv(csv_path, [{k: float(v[i]) for k, v in cols.items()} for i in range(cols["t"].size)])
     if plot is not None:

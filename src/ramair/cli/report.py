@@ -17,16 +17,17 @@ from ramair.cli.common import (
     check_altitude,
     check_outputs,
     command,
+    inputs_of,
+    load,
     out,
-    output_folder,
     print_json,
     show,
 )
-from ramair.cli.design import load
 from ramair.errors import InputError
+from ramair.files import check_output_folder
 
 
-@command(app, "reproduce")
+@command(app, "reproduce", options={"examples": "--examples"})
 def reproduce_cmd(
     out_dir: Annotated[
         Path,
@@ -47,7 +48,7 @@ def reproduce_cmd(
     statement of §3–9 against ramair's value: PNGs, claims.csv/json and one HTML page."""
     from ramair.report.reproduce import EXAMPLES, reproduce
 
-    output_folder(out_dir)
+    check_output_folder(out_dir, "--out")
     folder = examples or EXAMPLES
     if not Path(folder).is_dir():
         raise InputError("--examples", str(folder), "is not a folder (give ramair's examples/)")
@@ -90,20 +91,24 @@ def report_cmd(
     ] = Path("report.html"),
     altitude: Annotated[
         float,
-        typer.Option(help="Altitude of the glide, trim and modes, m."),
+        typer.Option(help="Altitude of the glide, trim and modes, m (ISA, -1000 to 30000)."),
     ] = 400.0,
     deploy_speed: Annotated[
         float | None,
         typer.Option(
-            help="Opening loads: snatch speed, m/s (with --deploy-altitude).", show_default=False
+            help="Opening loads: snatch speed, m/s (up to 250; with --deploy-altitude).",
+            show_default=False,
         ),
     ] = None,
     deploy_altitude: Annotated[
         float | None,
-        typer.Option(help="Opening loads: altitude at line stretch, m.", show_default=False),
+        typer.Option(
+            help="Opening loads: altitude at line stretch, m (0 to 25000).", show_default=False
+        ),
     ] = None,
     deploy_angle_deg: Annotated[
-        float, typer.Option(help="Opening loads: flight-path angle below the horizontal, deg.")
+        float,
+        typer.Option(help="Opening loads: flight-path angle below the horizontal, deg (±90)."),
     ] = 0.0,
     reefing: Annotated[
         Path | None, typer.Option(help="Opening loads: reefing schedule (TOML).", metavar="FILE")
@@ -120,8 +125,11 @@ def report_cmd(
         raise InputError(
             "--deploy-speed", deploy_speed, "give --deploy-speed and --deploy-altitude together"
         )
-    check_outputs((file, reefing), o=output)
+    if reefing is not None and deploy_speed is None:
+        raise InputError("--reefing", str(reefing), "needs --deploy-speed and --deploy-altitude")
     system = load(file)
+    schedule = load_reefing(reefing) if reefing else None
+    check_outputs((*inputs_of(file, system), *(schedule.files if schedule else ())), o=output)
     opening = None
     if deploy_speed is not None:
         try:
@@ -130,6 +138,6 @@ def report_cmd(
             if exc.field == "altitude":
                 raise InputError("--deploy-altitude", exc.value, exc.allowed) from None
             raise
-        opening = Opening(deployment, reefing=load_reefing(reefing) if reefing else None)
+        opening = Opening(deployment, reefing=schedule)
     write_atomic(output, design_report(system, altitude, opening))
     out.print(Text(f"report: {output}"))

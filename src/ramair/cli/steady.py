@@ -17,7 +17,10 @@ from ramair.cli.common import (
     check_altitude,
     check_outputs,
     command,
+    finite,
     in_range,
+    inputs_of,
+    load,
     plot_option,
     plots,
     print_json,
@@ -28,7 +31,6 @@ from ramair.cli.common import (
     warn,
     write_csv,
 )
-from ramair.cli.design import load
 from ramair.errors import InputError
 
 #: Angles of attack a glide may be asked at, deg (the bracket the lift search covers).
@@ -51,7 +53,7 @@ BrakesDeg = Annotated[
 Headwind = Annotated[
     float, typer.Option(help="Head wind for the glide over the ground, m/s (-100 to 100).")
 ]
-DesignCL = Annotated[float, typer.Option("--cl", help="Design lift coefficient.")]
+DesignCL = Annotated[float, typer.Option("--cl", help="Design lift coefficient, > 0.")]
 
 
 def _emit_trim(result, heading: str, json_out: bool, csv_path, extra: tuple = ()) -> None:
@@ -67,9 +69,7 @@ def _emit_trim(result, heading: str, json_out: bool, csv_path, extra: tuple = ()
     quantities = [*extra, *TrimResult.QUANTITIES]
     if data["headwind"]:
         quantities += TrimResult.HEADWIND_QUANTITIES
-    table = quantity_table(heading, data, quantities)
-    table.add_row("stalled", "yes" if data["stalled"] else "no", "")
-    show(table)
+    show(quantity_table(heading, data, quantities))
 
 
 @command(app, "glide", options=STEADY_OPTIONS)
@@ -77,7 +77,9 @@ def glide_cmd(
     file: SystemFile,
     cl: Annotated[
         float | None,
-        typer.Option("--cl", help="Total lift coefficient [default: 0.5].", show_default=False),
+        typer.Option(
+            "--cl", help="Total lift coefficient, > 0 [default: 0.5].", show_default=False
+        ),
     ] = None,
     alpha_deg: Annotated[
         float | None, typer.Option(help="Angle of attack, deg (-20 to 45).", show_default=False)
@@ -100,14 +102,15 @@ def glide_cmd(
     target = DESIGN_CL if cl is None else cl
     if not (math.isfinite(target) and target > 0):
         raise InputError("--cl", target, "must be a number > 0")
-    check_outputs((file,), csv=csv_path)
     system = load(file)
+    check_outputs(inputs_of(file, system), csv=csv_path)
     if alpha_deg is not None:
         result = glide(system, alpha=math.radians(alpha_deg), altitude=altitude)
     else:
         result = glide(system, CL=target, altitude=altitude)
     data = result.to_dict()
     write_csv(csv_path, [data])
+    warn(result.warnings)
     if json_out:
         print_json(data)
         return
@@ -142,13 +145,14 @@ def trim_cmd(
     from ramair.steady.trim import moment_curves, trim
 
     check_altitude(altitude)
-    check_outputs((file,), csv=csv_path, plot=plot)
     system = load(file)
+    check_outputs(inputs_of(file, system), csv=csv_path, plot=plot)
     mu = None
     if rigging_deg is not None:
         # The file's limits for the rigging angle apply to the option too.
         mu = system.with_changes(rigging={"angle": math.radians(rigging_deg)}).rigging.angle
     result = trim(system, math.radians(brakes_deg), altitude, headwind, rigging=mu)
+    finite(result.to_dict())  # before any file is written
     if plot is not None:
         centre = math.degrees(result.rigging)
         rig = np.radians(centre + np.arange(-4.0, 4.5, 2.0))
@@ -178,8 +182,8 @@ def rig_cmd(
     from ramair.steady.trim import TrimResult, rig_for_cl
 
     check_altitude(altitude)
-    check_outputs((file,), csv=csv_path)
     system = load(file)
+    check_outputs(inputs_of(file, system), csv=csv_path)
     result = rig_for_cl(system, cl, math.radians(brakes_deg), altitude)
     _emit_trim(
         result,
@@ -211,15 +215,16 @@ def brakes_cmd(
     check_altitude(altitude)
     if not 2 <= steps <= MAX_BRAKE_STEPS:
         raise InputError("--steps", steps, f"must be a whole number from 2 to {MAX_BRAKE_STEPS}")
-    check_outputs((file,), csv=csv_path, plot=plot)
     system = load(file)
+    check_outputs(inputs_of(file, system), csv=csv_path, plot=plot)
     sweep = brake_sweep(system, np.linspace(0.0, system.brakes.max, steps), altitude, headwind)
+    finite(sweep.to_dict())  # before any file is written
     if plot is not None:
         plots().save_figure(
             plots().brake_sweep_figure(sweep, title(system.name, "Brake sweep")), plot
         )
     write_csv(csv_path, sweep.records())
-    warn(dict.fromkeys(w for t in sweep.trims if t is not None for w in t.warnings))
+    warn(sweep.warnings())
     data = sweep.to_dict()
     if json_out:
         print_json(data)

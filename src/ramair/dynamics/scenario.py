@@ -71,6 +71,16 @@ class Scenario:
     wind: WindProfile
     outputs: tuple[str, ...] = ()
     source: str = ""
+    system_file: str = ""
+
+    @property
+    def files(self) -> tuple[Path, ...]:
+        """The files the scenario was read from: itself, its system and what that names."""
+        found = [self.source, self.system_file, self.system.canopy.table or ""]
+        section = self.system.canopy.section
+        if section is not None and section.airfoil.lower().endswith(".dat"):
+            found.append(section.airfoil)
+        return tuple(Path(f) for f in found if f)
 
 
 #: Limits that keep the largest allowed run to seconds: integration steps per run, rows
@@ -156,7 +166,8 @@ def load_scenario(path: str | Path) -> Scenario:
     _check_keys(data, TOP_KEYS, "")
     if "system" not in data or not isinstance(data["system"], str):
         raise InputError("system", data.get("system"), "required: the path of a system file")
-    system = load_system((path.parent / data["system"]).resolve())
+    system_file = (path.parent / data["system"]).resolve()
+    system = load_system(system_file)
     altitude = _num(data, "altitude", "", 400.0, low=-1000.0, high=30_000.0, unit=" m")
     duration = _num(data, "duration", "", None, positive=True, high=MAX_DURATION, unit=" s")
     dt = _num(data, "dt", "", 0.02, low=MIN_DT, high=10.0, unit=" s")
@@ -223,6 +234,8 @@ def load_scenario(path: str | Path) -> Scenario:
     for name in outputs:
         if not isinstance(name, str) or name not in COLUMNS:
             raise InputError("outputs", name, f"unknown column; known: {', '.join(COLUMNS)}")
+    if len(set(outputs)) != len(outputs):
+        raise InputError("outputs", outputs, "names a column twice")
     wind = WindProfile.calm()
     if "wind" in data:
         w = _table(data, "wind")
@@ -267,6 +280,7 @@ def load_scenario(path: str | Path) -> Scenario:
         wind=wind,
         outputs=tuple(outputs),
         source=str(path),
+        system_file=str(system_file),
     )
 
 

@@ -27,6 +27,9 @@ METHODS = {"cf": K.METHOD_CF, "added-mass": K.METHOD_ADDED_MASS}
 DEFAULT_STEPS = 200
 #: Flown after full open, in units of the last stage's inflation time.
 DEFAULT_AFTER = 1.0
+#: The fastest snatch speed an opening may start at, m/s (a drop from 35,000 ft after a
+#: free fall is below 200 m/s).
+MAX_SNATCH_SPEED = 250.0
 #: No opening, hold or wait for a disreef speed lasts longer than this (s).
 TIME_LIMIT = 600.0
 _DH = 10.0  # m, density table spacing
@@ -44,8 +47,10 @@ class Deployment:
     angle: float = 0.0
 
     def __post_init__(self) -> None:
-        if not (np.isfinite(self.speed) and self.speed > 0):
-            raise InputError("speed", self.speed, "must be > 0 m/s")
+        if not (np.isfinite(self.speed) and 0 < self.speed <= MAX_SNATCH_SPEED):
+            raise InputError(
+                "speed", self.speed, f"must be > 0 m/s and at most {MAX_SNATCH_SPEED:g} m/s"
+            )
         if not (np.isfinite(self.altitude) and 0.0 < self.altitude <= 25000.0):
             raise InputError("altitude", self.altitude, "must be between 0 and 25,000 m")
         if not (np.isfinite(self.angle) and abs(self.angle) <= math.pi / 2 + 1e-12):

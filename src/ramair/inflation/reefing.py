@@ -151,6 +151,13 @@ class Reefing:
     steady_force_coefficient: float = STEADY_CF
     signature: ForceSignature | None = None
     name: str = ""
+    source: str = ""  # the file the schedule was read from, if any
+
+    @property
+    def files(self) -> tuple[Path, ...]:
+        """The files the schedule was read from: its own and its force table's."""
+        given = (self.source, self.signature.source if self.signature else "")
+        return tuple(Path(f) for f in given if f)
 
     def __post_init__(self) -> None:
         if not self.stages:
@@ -235,7 +242,9 @@ def load_reefing(path: str | Path) -> Reefing:
     data = load_toml(path, "reefing")
     unknown = set(data) - TOP_KEYS
     if unknown:
-        raise InputError(sorted(unknown)[0], None, f"unknown key; allowed: {sorted(TOP_KEYS)}")
+        raise InputError(
+            sorted(unknown)[0], None, f"unknown key; allowed: {', '.join(sorted(TOP_KEYS))}"
+        )
     raw = data.get("stages")
     if not isinstance(raw, list) or not raw:
         raise InputError("stages", raw, "give at least one [[stages]] table")
@@ -247,7 +256,9 @@ def load_reefing(path: str | Path) -> Reefing:
         bad = set(table) - STAGE_KEYS
         if bad:
             key = sorted(bad)[0]
-            raise InputError(f"{at}.{key}", None, f"unknown key; allowed: {sorted(STAGE_KEYS)}")
+            raise InputError(
+                f"{at}.{key}", None, f"unknown key; allowed: {', '.join(sorted(STAGE_KEYS))}"
+            )
         if "area_fraction" not in table:
             raise InputError(f"{at}.area_fraction", None, "required field is missing")
         values = {}
@@ -275,4 +286,4 @@ def load_reefing(path: str | Path) -> Reefing:
     name = data.get("name", path.stem)
     if not isinstance(name, str):
         raise InputError("name", name, "must be a string")
-    return Reefing(tuple(stages), float(steady), signature, name)
+    return Reefing(tuple(stages), float(steady), signature, name, str(path))

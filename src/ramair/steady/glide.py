@@ -68,6 +68,7 @@ class GlideResult:
     w: float | np.ndarray
     altitude: float | np.ndarray
     density: float | np.ndarray
+    warnings: tuple[str, ...] = ()
 
     QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
         quantity("alpha_deg", "angle of attack α", "deg", 2),
@@ -138,6 +139,16 @@ def steady_glide(
     alpha, cl, cd, gamma, ct, V, h, rho = np.broadcast_arrays(
         alpha, cl, cd, gamma, ct, V, np.asarray(altitude, dtype=float), rho
     )
+    # A model without a stall (the wing alone of §3) gives no warning.
+    stall = float(aero.stall_angle(0.0)) if hasattr(aero, "stall_angle") else np.inf
+    beyond = np.asarray(alpha) > stall
+    warnings = ()
+    if np.any(beyond):
+        worst = float(np.degrees(np.max(np.asarray(alpha)[beyond])))
+        warnings = (
+            f"α {worst:.1f}° lies beyond the stall (α {np.degrees(stall):.1f}°): eqs (1)–(7) "
+            "have no stall, so this glide is not one the canopy can fly",
+        )
     return GlideResult(
         alpha=_scalar(alpha),
         CL=_scalar(cl),
@@ -149,6 +160,7 @@ def steady_glide(
         w=_scalar(V * np.sin(gamma)),
         altitude=_scalar(h),
         density=_scalar(rho),
+        warnings=warnings,
     )
 
 

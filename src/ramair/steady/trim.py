@@ -181,6 +181,7 @@ class TrimResult:
         quantity("w", "rate of descent w", "m/s", 2, "w"),
         quantity("dCm_dalpha", "static stability dCM/dα", "1/rad", 3, "dCM/dα"),
         quantity("stall_alpha_deg", "stall angle", "deg", 2, "stall α"),
+        quantity("stalled", "stalled (trim beyond the stall)"),
     )
     #: Shown when there is a head wind.
     HEADWIND_QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
@@ -446,7 +447,11 @@ class BrakeSweep:
 
     COLUMNS: ClassVar[tuple[Quantity, ...]] = (
         quantity("brakes_deg", "brakes δ", "deg", 0, "δ"),
-        *(q for q in TrimResult.QUANTITIES if q.key not in ("V", "dCm_dalpha", "stall_alpha_deg")),
+        *(
+            q
+            for q in TrimResult.QUANTITIES
+            if q.key not in ("V", "dCm_dalpha", "stall_alpha_deg", "stalled")
+        ),
     )
 
     def records(self) -> list[dict]:
@@ -457,6 +462,26 @@ class BrakeSweep:
             else {"brakes_deg": float(np.degrees(d)), "trimmed": False, "reason": why}
             for d, t, why in zip(self.brakes, self.trims, self.failures, strict=True)
         ]
+
+    def warnings(self) -> list[str]:
+        """The trims' warnings, one line for each kind over the range of brakes it spans."""
+        trims = [t for t in self.trims if t is not None]
+
+        def span(kind) -> str:
+            d = [np.degrees(t.brake) for t in trims if kind(t)]
+            return f"{d[0]:.0f}°" if len(d) == 1 else f"{d[0]:.0f}° to {d[-1]:.0f}°"
+
+        out = []
+        if any(t.stalled for t in trims):
+            out.append(f"the trim lies beyond the stall at brakes {span(lambda t: t.stalled)}")
+        if any(not t.penetrates for t in trims):
+            out.append(
+                f"no penetration into the {trims[0].headwind:g} m/s head wind at brakes "
+                f"{span(lambda t: not t.penetrates)}: the system drifts back"
+            )
+        if any(len(t.other_trims) and sum(o["stable"] for o in t.other_trims) for t in trims):
+            out.append("more than one stable trim at some deflections; the lowest is reported")
+        return out
 
     def to_dict(self) -> dict:
         rows = []
