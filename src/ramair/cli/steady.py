@@ -33,8 +33,6 @@ from ramair.cli.common import (
 )
 from ramair.errors import InputError
 
-#: Angles of attack a glide may be asked at, deg (the bracket the lift search covers).
-GLIDE_ALPHA_DEG = (-20.0, 45.0)
 #: Largest number of deflections in a brake sweep.
 MAX_BRAKE_STEPS = 1_000
 #: What library errors name, and the options they come from.
@@ -92,13 +90,14 @@ def glide_cmd(
 
     Without --cl or --alpha-deg the glide is at the practical design CL of 0.5 (§4.4).
     """
-    from ramair.steady.glide import DESIGN_CL, GlideResult, glide
+    from ramair.steady.glide import ALPHA_SEARCH, DESIGN_CL, GlideResult, glide
 
     check_altitude(altitude)
     if cl is not None and alpha_deg is not None:
         raise InputError("--alpha-deg", alpha_deg, "give --cl or --alpha-deg, not both")
     if alpha_deg is not None:
-        in_range("--alpha-deg", alpha_deg, *GLIDE_ALPHA_DEG, " deg")
+        # the bracket the lift search covers
+        in_range("--alpha-deg", alpha_deg, *(math.degrees(a) for a in ALPHA_SEARCH), " deg")
     target = DESIGN_CL if cl is None else cl
     if not (math.isfinite(target) and target > 0):
         raise InputError("--cl", target, "must be a number > 0")
