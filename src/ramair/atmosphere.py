@@ -48,3 +48,85 @@ def density(altitude: float | np.ndarray) -> np.ndarray | float:
     """ISA air density (kg/m³) at geometric `altitude` (m); a float for a float."""
     rho = isa(altitude).density
     return float(rho) if rho.ndim == 0 else rho
+
+
+#: Specific gas constant of dry air, J/(kg·K), and the ratio of the gas constants of dry
+#: air and water vapour.
+R_DRY = 287.05287
+EPSILON = 0.622
+
+
+@dataclass(frozen=True)
+class StandardAtmosphere:
+    """ISA, optionally hotter or colder by `temperature_offset` (K) at every altitude.
+
+    An ISA+ΔT day keeps ISA's pressure at each geometric altitude (the approximation
+    planners use) and so has density ρ = p_ISA/(R·(T_ISA + ΔT)).
+    """
+
+    temperature_offset: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.temperature_offset) and abs(self.temperature_offset) <= 60.0):
+            raise InputError(
+                "temperature_offset_k", self.temperature_offset, "must be between -60 and 60 K"
+            )
+
+    def density(self, altitude: float | np.ndarray) -> np.ndarray | float:
+        """Air density (kg/m³) at geometric `altitude` (m MSL)."""
+        if self.temperature_offset == 0.0:
+            return density(altitude)
+        air = isa(altitude)
+        rho = air.pressure / (R_DRY * (air.temperature + self.temperature_offset))
+        return float(rho) if np.ndim(rho) == 0 else rho
+
+
+def virtual_temperature(temperature, pressure, dew_point) -> np.ndarray:
+    """T_v = T(1 + r/ε)/(1 + r) (K) with the mixing ratio r = ε·e/(p − e) of the vapour
+    pressure e at the dew point (Bolton 1980: e = 611.2·exp(17.67·Td/(Td + 243.5)) Pa, Td in
+    °C); where the dew point is not known (NaN) the air is taken as dry."""
+    t = np.asarray(temperature, dtype=float)
+    p = np.asarray(pressure, dtype=float)
+    td = np.asarray(dew_point, dtype=float) - 273.15
+    e = 611.2 * np.exp(17.67 * td / (td + 243.5))
+    r = np.where(np.isfinite(e), EPSILON * e / (p - e), 0.0)
+    return t * (1.0 + r / EPSILON) / (1.0 + r)
+
+
+@dataclass(frozen=True)
+class SoundingAtmosphere:
+    """The air of a sounding: ρ = p/(R·T_v), ln p and T_v interpolated linearly in
+    altitude between the levels; above and below them the ISA, shifted to meet the nearest
+    level (with a warning from whoever builds it)."""
+
+    altitude: np.ndarray  # m MSL, rising
+    pressure: np.ndarray  # Pa
+    virtual_temperature: np.ndarray  # K
+
+    @classmethod
+    def from_levels(cls, altitude, pressure, temperature, dew_point) -> SoundingAtmosphere:
+        return cls(
+            np.asarray(altitude, dtype=float),
+            np.asarray(pressure, dtype=float),
+            virtual_temperature(temperature, pressure, dew_point),
+        )
+
+    def density(self, altitude: float | np.ndarray) -> np.ndarray | float:
+        """Air density (kg/m³) at geometric `altitude` (m MSL)."""
+        h = np.asarray(altitude, dtype=float)
+        inside = (
+            np.interp(h, self.altitude, np.log(self.pressure)),
+            np.interp(h, self.altitude, self.virtual_temperature),
+        )
+        rho = np.exp(inside[0]) / (R_DRY * inside[1])
+        # beyond the levels: ISA scaled to match the density at the nearest level
+        lo, hi = self.altitude[0], self.altitude[-1]
+        for edge, mask in ((lo, h < lo), (hi, h > hi)):
+            if np.any(mask):
+                at_edge = float(self.density(edge))
+                rho = np.where(
+                    mask,
+                    density(np.clip(h, MIN_ALTITUDE, MAX_ALTITUDE)) * at_edge / density(edge),
+                    rho,
+                )
+        return float(rho) if np.ndim(rho) == 0 else rho

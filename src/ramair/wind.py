@@ -111,3 +111,224 @@ class WindProfile:
         return np.stack(
             [np.interp(h, self.altitude, self.velocity[:, k]) for k in range(3)], axis=-1
         )
+
+
+def to_meteorological(velocity: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Speed (m/s) and the direction the wind blows *from* (degrees clockwise from north,
+    in [0, 360)) of air velocities (…, 3) NED; the inverse of `from_meteorological`."""
+    v = np.asarray(velocity, dtype=float)
+    speed = np.hypot(v[..., 0], v[..., 1])
+    direction = np.mod(np.degrees(np.arctan2(-v[..., 1], -v[..., 0])), 360.0)
+    return speed, direction
+
+
+#: Knots to metres per second, and feet to metres (exact).
+KNOT = 1852.0 / 3600.0
+FOOT = 0.3048
+
+
+@dataclass(frozen=True)
+class PowerLaw:
+    """A wind growing with height above ground as (z/z_ref)^exponent, from one direction.
+
+    speed: m/s at `reference_height` (m above ground); ground: the ground's elevation, m MSL.
+    Below 1 m above ground the speed is that at 1 m (the law's zero at the ground is held).
+    """
+
+    speed: float
+    reference_height: float
+    exponent: float
+    direction_from_deg: float
+    ground: float = 0.0
+
+    def at(self, altitude: np.ndarray) -> np.ndarray:
+        """Air velocity (…, 3) NED at `altitude` (m MSL)."""
+        z = np.maximum(np.asarray(altitude, dtype=float) - self.ground, 1.0)
+        speed = self.speed * (z / self.reference_height) ** self.exponent
+        return from_meteorological(speed, np.full_like(speed, self.direction_from_deg))
+
+
+@dataclass(frozen=True)
+class LogLaw:
+    """The neutral-atmosphere logarithmic profile u ∝ ln(z/z0) from one direction.
+
+    speed: m/s at `reference_height` (m above ground); roughness: z0, m; ground: m MSL.
+    Below the roughness height the speed is zero.
+    """
+
+    speed: float
+    reference_height: float
+    roughness: float
+    direction_from_deg: float
+    ground: float = 0.0
+
+    def at(self, altitude: np.ndarray) -> np.ndarray:
+        """Air velocity (…, 3) NED at `altitude` (m MSL)."""
+        z = np.asarray(altitude, dtype=float) - self.ground
+        ratio = np.log(np.maximum(z, self.roughness) / self.roughness)
+        speed = self.speed * ratio / np.log(self.reference_height / self.roughness)
+        return from_meteorological(speed, np.full_like(speed, self.direction_from_deg))
+
+
+def tabulated(wind, altitudes: np.ndarray) -> WindProfile:
+    """Any wind source sampled at rising `altitudes` (m) as a WindProfile (what the
+    compiled dynamics take)."""
+    h = np.asarray(altitudes, dtype=float)
+    return WindProfile(h, np.asarray(wind.at(h), dtype=float))
+
+
+#: The Earth's radius of the geopotential convention (m): z = R·H/(R − H).
+GEOPOTENTIAL_RADIUS = 6_356_766.0
+
+
+def geometric_height(geopotential_height: np.ndarray) -> np.ndarray:
+    """Geometric height (m) of a geopotential height H (m): z = R·H/(R − H)."""
+    H = np.asarray(geopotential_height, dtype=float)
+    return GEOPOTENTIAL_RADIUS * H / (GEOPOTENTIAL_RADIUS - H)
+
+
+def read_profile_csv(path, field: str = "wind.file") -> WindProfile:
+    """A wind profile from CSV: `altitude_m` strictly rising (m MSL) and either
+    `speed_m_s, direction_from_deg` (meteorological) or `north_m_s, east_m_s`."""
+    from ramair.files import read_csv_rows
+
+    rows = read_csv_rows(path, field)
+    shown = str(path)
+    if len(rows) < 2:
+        raise InputError(field, shown, "needs a header and at least two rows")
+    columns = set(rows[0])
+    if "altitude_m" not in columns:
+        raise InputError(field, shown, "needs the column altitude_m")
+    if {"speed_m_s", "direction_from_deg"} <= columns:
+        kind = ("speed_m_s", "direction_from_deg")
+    elif {"north_m_s", "east_m_s"} <= columns:
+        kind = ("north_m_s", "east_m_s")
+    else:
+        raise InputError(
+            field, shown, "needs speed_m_s and direction_from_deg, or north_m_s and east_m_s"
+        )
+    values = []
+    for k, row in enumerate(rows, start=2):
+        try:
+            h, a, b = (float(row[c]) for c in ("altitude_m", *kind))
+        except ValueError:
+            raise InputError(field, shown, f"line {k}: every value must be a number") from None
+        if not all(np.isfinite([h, a, b])):
+            raise InputError(field, shown, f"line {k}: every value must be finite")
+        if kind[0] == "speed_m_s" and not (0.0 <= a <= MAX_WIND and 0.0 <= b <= 360.0):
+            raise InputError(
+                field,
+                shown,
+                f"line {k}: speed must be 0 to {MAX_WIND:g} m/s and direction 0 to 360°",
+            )
+        if values and h <= values[-1][0]:
+            raise InputError(
+                field, shown, f"line {k}: altitude_m {h:g} must rise above {values[-1][0]:g}"
+            )
+        values.append((h, a, b))
+    arr = np.array(values)
+    if kind[0] == "speed_m_s":
+        velocity = from_meteorological(arr[:, 1], arr[:, 2])
+    else:
+        velocity = np.column_stack([arr[:, 1], arr[:, 2], np.zeros(len(arr))])
+    if np.any(np.hypot(velocity[:, 0], velocity[:, 1]) > MAX_WIND):
+        raise InputError(field, shown, f"wind speeds must be at most {MAX_WIND:g} m/s")
+    return WindProfile(arr[:, 0], velocity)
+
+
+#: The fastest wind a file may give, m/s (jet streams reach about 100).
+MAX_WIND = 150.0
+
+
+@dataclass(frozen=True)
+class Sounding:
+    """A radiosonde sounding: pressure (Pa), geometric altitude (m MSL), temperature and
+    dew point (K; NaN where not reported) at each level, and the wind profile."""
+
+    station: str
+    pressure: np.ndarray
+    altitude: np.ndarray
+    temperature: np.ndarray
+    dew_point: np.ndarray
+    wind: WindProfile
+
+    def at(self, altitude: np.ndarray) -> np.ndarray:
+        """The sounding's wind (…, 3) NED at `altitude` (m MSL)."""
+        return self.wind.at(altitude)
+
+
+_WYOMING = ("PRES", "HGHT", "TEMP", "DWPT", "RELH", "MIXR", "DRCT", "SKNT", "THTA", "THTE", "THTV")
+
+
+def read_wyoming(path, field: str = "wind.file") -> Sounding:
+    """A sounding in the University of Wyoming TEXT:LIST format: an optional station line,
+    dashed rules, the header PRES HGHT TEMP DWPT RELH MIXR DRCT SKNT THTA THTE THTV (hPa, m
+    geopotential, °C, °C, %, g/kg, degrees from, knots, K) and fixed columns 7 characters
+    wide; levels with a value missing are skipped for what needs it."""
+    from ramair.files import read_text
+
+    shown = str(path)
+    lines = read_text(path, field).splitlines()
+    header = next((k for k, ln in enumerate(lines) if ln.split()[:2] == ["PRES", "HGHT"]), None)
+    if header is None:
+        raise InputError(field, shown, "no header line 'PRES HGHT TEMP …' (Wyoming TEXT:LIST)")
+    names = lines[header].split()
+    if "DRCT" not in names or "SKNT" not in names:
+        raise InputError(field, shown, "the sounding has no wind columns (DRCT and SKNT)")
+    station = next((ln.strip() for ln in lines[:header] if ln.strip() and "---" not in ln), "")
+    rows = []
+    body = lines[header + 1 :]
+    started = False
+    for k, line in enumerate(body, start=header + 2):
+        text = line.rstrip()
+        if text.startswith("---"):
+            if started:
+                break
+            continue
+        if not text.strip() or text.split()[0] == "hPa":
+            continue
+        if ":" in text or (not text.strip()[0].isdigit() and text.strip()[0] not in "-."):
+            break  # the station information after the table
+        started = True
+        cells = [text[i : i + 7].strip() for i in range(0, 7 * len(names), 7)]
+        try:
+            rows.append([float(c) if c else np.nan for c in cells])
+        except ValueError:
+            raise InputError(
+                field, shown, f"line {k}: expected numbers in 7-character columns"
+            ) from None
+    if not rows:
+        raise InputError(field, shown, "has no data rows under its header")
+    data = np.array(rows)
+    col = {name: data[:, names.index(name)] for name in names if name in _WYOMING}
+    keep = np.isfinite(col["PRES"]) & np.isfinite(col["HGHT"]) & np.isfinite(col["TEMP"])
+    if keep.sum() < 2:
+        raise InputError(field, shown, "needs at least two levels with pressure and temperature")
+    h = geometric_height(col["HGHT"])
+    for name, ok in (("HGHT", h[keep]), ("PRES", -col["PRES"][keep])):
+        bad = np.flatnonzero(np.diff(ok) <= 0)
+        if bad.size:
+            raise InputError(
+                field,
+                shown,
+                f"{name} must rise (pressure fall) level by level; not at level "
+                f"{int(np.flatnonzero(keep)[bad[0] + 1]) + 1}",
+            )
+    windy = np.isfinite(col["DRCT"]) & np.isfinite(col["SKNT"]) & np.isfinite(h)
+    if windy.sum() < 2:
+        raise InputError(field, shown, "needs at least two levels with a wind (DRCT and SKNT)")
+    direction, knots = col["DRCT"][windy], col["SKNT"][windy]
+    if np.any((direction < 0) | (direction > 360)) or np.any(knots < 0):
+        raise InputError(field, shown, "wind directions must be 0 to 360° and speeds >= 0")
+    hw = h[windy]
+    if np.any(np.diff(hw) <= 0):
+        raise InputError(field, shown, "the wind levels' heights must rise")
+    dew = col.get("DWPT", np.full(len(data), np.nan))
+    return Sounding(
+        station=station,
+        pressure=col["PRES"][keep] * 100.0,
+        altitude=h[keep],
+        temperature=col["TEMP"][keep] + 273.15,
+        dew_point=dew[keep] + 273.15,
+        wind=WindProfile(hw, from_meteorological(knots * KNOT, direction)),
+    )

@@ -2,19 +2,20 @@
 
 One module per job family adds its commands to the one application (`app`): `design`
 (polar, breakdown, sweep, section, system), `steady` (glide, trim, rig, brakes, turn),
-`dynamics` (simulate, modes), `inflation` (inflate) and `report` (report, reproduce).
+`dynamics` (simulate, modes), `inflation` (inflate), `mission` (plan) and `report`
+(report, reproduce).
 `common` holds the error contract, output-path checks, shared options and tables built
 from the results' declared quantities. Library modules are imported inside the commands,
 so that `ramair --help` starts without NumPy, SciPy or numba.
 """
 
-from ramair.cli import design, dynamics, inflation, report, steady  # noqa: F401  (registers)
+from ramair.cli import design, dynamics, inflation, mission, report, steady  # noqa: F401  (registers)
 from ramair.cli.app import app
 
 #: The order `ramair --help` lists the commands in: from the canopy to the report.
 ORDER = (
     "system section polar breakdown sweep glide trim rig brakes turn modes simulate inflate "
-    "report reproduce"
+    "plan report reproduce"
 ).split()
 app.registered_commands.sort(key=lambda c: ORDER.index(c.name))
 

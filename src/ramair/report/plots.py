@@ -225,3 +225,90 @@ def opening_figure(cols: dict, peaks, weight: float, title: str = ""):
         fig.suptitle(title)
     fig.tight_layout()
     return fig
+
+
+def plan_figure(plan, title: str = ""):
+    """A planned drop: the map view (footprint and rings, release point, CARP, target, drift
+    path; metres north and east of the target) beside the wind profile and the canopy's
+    horizontal airspeed against altitude."""
+    from ramair.mission.export import drift_path, rings
+    from ramair.wind import to_meteorological
+
+    fig, (ax_m, ax_w) = plt.subplots(
+        1, 2, figsize=(13, 5.6), gridspec_kw={"width_ratios": [1.3, 1]}
+    )
+    theta = np.linspace(0.0, 2 * np.pi, 145)
+    centre = plan.release_ned[:2] + plan.drift
+    for r in rings(plan):
+        ax_m.plot(
+            (centre[1] + r["radius_m"] * np.sin(theta)) / 1000,
+            (centre[0] + r["radius_m"] * np.cos(theta)) / 1000,
+            ":",
+            color="0.6",
+            lw=0.8,
+        )
+    ax_m.plot(
+        (centre[1] + plan.footprint_radius * np.sin(theta)) / 1000,
+        (centre[0] + plan.footprint_radius * np.cos(theta)) / 1000,
+        color="C0",
+        label=f"footprint, R {plan.footprint_radius / 1000:.1f} km",
+    )
+    path = drift_path(plan)
+    ax_m.plot(
+        path[:, 1] / 1000, path[:, 0] / 1000, "--", color="C1", label="drift with the wind alone"
+    )
+    ax_m.plot(
+        plan.release_ned[1] / 1000,
+        plan.release_ned[0] / 1000,
+        "^",
+        color="C3",
+        ms=9,
+        label="release",
+    )
+    ax_m.plot(
+        -plan.drift[1] / 1000,
+        -plan.drift[0] / 1000,
+        "s",
+        color="C2",
+        mfc="none",
+        ms=9,
+        label="CARP",
+    )
+    ax_m.plot(0, 0, "*", color="k", ms=13, label="target")
+    ax_m.annotate(
+        "N",
+        xy=(0.06, 0.93),
+        xytext=(0.06, 0.80),
+        xycoords="axes fraction",
+        arrowprops={"arrowstyle": "->"},
+        ha="center",
+    )
+    ax_m.set_aspect("equal", adjustable="datalim")
+    ax_m.set_xlabel("east of the target (km)")
+    ax_m.set_ylabel("north of the target (km)")
+    ax_m.set_title(
+        ("reachable" if plan.reachable else "OUT OF REACH")
+        + f", margin {plan.margin / 1000:.2f} km"
+    )
+    ax_m.legend(fontsize=8, loc="lower right")
+    t = plan.table
+    speed, direction = to_meteorological(t.wind)
+    ax_w.plot(speed, t.altitude / 1000, label="wind speed (m/s)")
+    ax_w.plot(t.u, t.altitude / 1000, label="canopy airspeed u (m/s)")
+    for bottom, top in plan.no_penetration:
+        ax_w.axhspan(bottom / 1000, top / 1000, color="C3", alpha=0.15, label="no penetration")
+    ax_d = ax_w.twiny()
+    ax_d.plot(direction, t.altitude / 1000, ":", color="C2", label="direction from (deg)")
+    ax_d.set_xlim(0, 360)
+    ax_d.set_xlabel("wind direction, from (deg)")
+    ax_w.set_xlabel("speed (m/s)")
+    ax_w.set_ylabel("altitude (km MSL)")
+    lines = ax_w.get_legend_handles_labels()
+    extra = ax_d.get_legend_handles_labels()
+    ax_w.legend(lines[0] + extra[0], lines[1] + extra[1], fontsize=8, loc="lower right")
+    for a in (ax_m, ax_w):
+        a.grid(True, alpha=0.3)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig

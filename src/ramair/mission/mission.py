@@ -1,0 +1,269 @@
+"""Mission files (TOML): the system, the target, the release, the deployment's height loss,
+the approach reserve, and the wind and air — the inputs of `ramair plan`.
+
+    name = "Standard system over Norman, 25,000 ft"
+    system = "standard-300m2.toml"       # paths relative to this file
+    atmosphere = "isa"                    # optional: isa (default unless the wind is a
+    temperature_offset_k = 0.0            #   sounding) or sounding; ISA + ΔT
+    [target]
+    lat = 35.18
+    lon = -97.44
+    elevation_m = 345.0                   # or elevation_ft
+    [release]
+    altitude_m = 7620.0                   # MSL, or altitude_ft
+    # lat, lon: optional — check this point instead of choosing one
+    [deployment]
+    height_loss_m = 300.0                 # h_d, or height_loss_ft
+    [approach]
+    height_m = 100.0                      # h_a, or height_ft
+    [wind]
+    source = "sounding"                   # none | constant | power-law | log-law | profile
+    format = "wyoming"                    #   | sounding
+    file = "sounding.txt"
+
+Wind tables by source: constant — `speed_m_s` (or `speed_kt`), `direction_from_deg`;
+power-law — those at `reference_height_m` above ground, and `exponent`; log-law — those at
+`reference_height_m`, and `roughness_m`; profile — `file`, a CSV (`ramair.wind`);
+sounding — `file`, Wyoming TEXT:LIST. Feet and knots are converted once, here.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from ramair.atmosphere import SoundingAtmosphere, StandardAtmosphere
+from ramair.environment import Environment, GeodeticPoint
+from ramair.errors import InputError
+from ramair.files import load_toml, read_text
+from ramair.system import System, load_system
+from ramair.wind import (
+    FOOT,
+    KNOT,
+    MAX_WIND,
+    LogLaw,
+    PowerLaw,
+    WindProfile,
+    from_meteorological,
+    read_profile_csv,
+    read_wyoming,
+)
+
+TOP_KEYS = {
+    "name",
+    "system",
+    "atmosphere",
+    "temperature_offset_k",
+    "target",
+    "release",
+    "deployment",
+    "approach",
+    "wind",
+}
+WIND_SOURCES = ("none", "constant", "power-law", "log-law", "profile", "sounding")
+
+
+@dataclass(frozen=True)
+class Mission:
+    """A drop to plan: altitudes in m MSL, heights in m; the environment built from the
+    file's wind and air, with its origin at the target."""
+
+    name: str
+    system: System
+    target: GeodeticPoint
+    release_altitude: float
+    release_point: tuple[float, float] | None  # (lat, lon) to check, or None to choose
+    deployment_height_loss: float
+    approach_height: float
+    environment: Environment
+    wind_knots: tuple[float, ...]  # the wind data's own altitudes, m MSL
+    inputs_hash: str  # sha256 of the texts of every file read
+    files: tuple[Path, ...]
+    warnings: tuple[str, ...] = ()
+
+
+def _table(data: dict, key: str, required: bool = True) -> dict:
+    value = data.get(key)
+    if value is None:
+        if required:
+            raise InputError(key, None, f"required: a [{key}] table")
+        return {}
+    if not isinstance(value, dict):
+        raise InputError(key, value, f"must be a table ([{key}])")
+    return value
+
+
+def _number(table: dict, where: str, names: dict[str, float], low: float, high: float,
+            default: float | None = None) -> float:  # fmt: skip
+    """The value of the first of `names` (key → factor to SI) present, within [low, high]."""
+
+    def at(key: str) -> str:
+        return f"{where}.{key}" if where else key
+
+    given = [k for k in names if k in table]
+    if len(given) > 1:
+        raise InputError(at(given[1]), table[given[1]], f"give one of {', '.join(names)}")
+    if not given:
+        if default is None:
+            raise InputError(at(next(iter(names))), None, "required field is missing")
+        return default
+    key = given[0]
+    v = table[key]
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        raise InputError(at(key), v, "must be a finite number")
+    si = float(v) * names[key]
+    if not low <= si <= high:
+        unit = key.rsplit("_", 1)[-1]
+        lo, hi = low / names[key], high / names[key]
+        raise InputError(at(key), v, f"must be between {lo:.6g} and {hi:.6g} {unit}")
+    return si
+
+
+def _check_keys(table: dict, where: str, allowed: set[str]) -> None:
+    for k in table:
+        if k not in allowed:
+            path = f"{where}.{k}" if where else k
+            raise InputError(path, table[k], f"unknown key; allowed: {', '.join(sorted(allowed))}")
+
+
+def load_mission(path: str | Path) -> Mission:
+    """Read and validate a mission file."""
+    path = Path(path)
+    data = load_toml(path)
+    _check_keys(data, "", TOP_KEYS)
+    texts = [read_text(path)]
+    files = [path]
+    if not isinstance(data.get("system"), str):
+        raise InputError("system", data.get("system"), "required: the path of a system file")
+    system_file = (path.parent / data["system"]).resolve()
+    system = load_system(system_file)
+    texts.append(read_text(system_file))
+    files.append(system_file)
+    name = data.get("name", path.stem)
+    if not isinstance(name, str):
+        raise InputError("name", name, "must be a string")
+
+    target = _table(data, "target")
+    _check_keys(target, "target", {"lat", "lon", "elevation_m", "elevation_ft"})
+    elevation = _number(target, "target", {"elevation_m": 1.0, "elevation_ft": FOOT},
+                        -500.0, 6000.0, 0.0)  # fmt: skip
+    for key in ("lat", "lon"):
+        if key not in target:
+            raise InputError(f"target.{key}", None, "required field is missing")
+    target_point = GeodeticPoint(
+        _number(target, "target", {"lat": 1.0}, -90.0, 90.0),
+        _number(target, "target", {"lon": 1.0}, -180.0, 180.0),
+        elevation,
+    )
+
+    release = _table(data, "release")
+    _check_keys(release, "release", {"altitude_m", "altitude_ft", "lat", "lon"})
+    h0 = _number(release, "release", {"altitude_m": 1.0, "altitude_ft": FOOT}, -500.0, 15_000.0)
+    point = None
+    if ("lat" in release) != ("lon" in release):
+        raise InputError("release.lat", release.get("lat"), "give lat and lon together")
+    if "lat" in release:
+        point = (
+            _number(release, "release", {"lat": 1.0}, -90.0, 90.0),
+            _number(release, "release", {"lon": 1.0}, -180.0, 180.0),
+        )
+    deployment = _table(data, "deployment", required=False)
+    _check_keys(deployment, "deployment", {"height_loss_m", "height_loss_ft"})
+    h_d = _number(deployment, "deployment", {"height_loss_m": 1.0, "height_loss_ft": FOOT},
+                  0.0, 5000.0, 0.0)  # fmt: skip
+    approach = _table(data, "approach", required=False)
+    _check_keys(approach, "approach", {"height_m", "height_ft"})
+    h_a = _number(approach, "approach", {"height_m": 1.0, "height_ft": FOOT}, 0.0, 2000.0, 0.0)
+    if h0 - h_d - h_a <= elevation:
+        raise InputError(
+            "release.altitude_m",
+            h0,
+            f"leaves no height to manoeuvre: it must be above the target's {elevation:g} m "
+            f"+ deployment {h_d:g} m + approach {h_a:g} m",
+        )
+
+    wind, knots, sounding, warnings = _wind(_table(data, "wind", required=False), path,
+                                            elevation, texts, files)  # fmt: skip
+    choice = data.get("atmosphere", "sounding" if sounding is not None else "isa")
+    if choice not in ("isa", "sounding"):
+        raise InputError("atmosphere", choice, "must be isa or sounding")
+    offset = _number(data, "", {"temperature_offset_k": 1.0}, -60.0, 60.0, 0.0)
+    if choice == "sounding":
+        if sounding is None:
+            raise InputError("atmosphere", choice, 'needs [wind] source = "sounding"')
+        if "temperature_offset_k" in data:
+            raise InputError("temperature_offset_k", offset, "applies only to atmosphere = isa")
+        atmosphere = SoundingAtmosphere.from_levels(
+            sounding.altitude, sounding.pressure, sounding.temperature, sounding.dew_point
+        )
+    else:
+        atmosphere = StandardAtmosphere(offset)
+    if knots and (h0 > max(knots) + 1.0 or elevation < min(knots) - 1.0):
+        warnings.append(
+            f"the wind data span {min(knots):.0f}–{max(knots):.0f} m; beyond them the wind "
+            "is held at its last value"
+        )
+    return Mission(
+        name=name,
+        system=system,
+        target=target_point,
+        release_altitude=h0,
+        release_point=point,
+        deployment_height_loss=h_d,
+        approach_height=h_a,
+        environment=Environment(atmosphere, wind, elevation, target_point),
+        wind_knots=tuple(knots),
+        inputs_hash=hashlib.sha256("\0".join(texts).encode()).hexdigest(),
+        files=tuple(files),
+        warnings=tuple(warnings),
+    )
+
+
+def _wind(table: dict, path: Path, ground: float, texts: list, files: list):
+    """The wind source of a mission's [wind] table: (source, knots, sounding, warnings)."""
+    source = table.get("source", "none")
+    if source not in WIND_SOURCES:
+        raise InputError("wind.source", source, f"must be one of {', '.join(WIND_SOURCES)}")
+    speed_keys = {"speed_m_s": 1.0, "speed_kt": KNOT}
+    direction = {"direction_from_deg": 1.0}
+    allowed = {
+        "none": {"source"},
+        "constant": {"source", *speed_keys, *direction},
+        "power-law": {"source", *speed_keys, *direction, "reference_height_m", "exponent"},
+        "log-law": {"source", *speed_keys, *direction, "reference_height_m", "roughness_m"},
+        "profile": {"source", "file"},
+        "sounding": {"source", "file", "format"},
+    }[source]
+    _check_keys(table, "wind", allowed)
+    if source == "none":
+        return WindProfile.calm(), [], None, []
+    if source in ("profile", "sounding"):
+        if not isinstance(table.get("file"), str):
+            raise InputError("wind.file", table.get("file"), "required: the path of a file")
+        file = (path.parent / table["file"]).resolve()
+        texts.append(read_text(file, "wind.file"))
+        files.append(file)
+        if source == "profile":
+            profile = read_profile_csv(file)
+            return profile, list(profile.altitude), None, []
+        fmt = table.get("format", "wyoming")
+        if fmt != "wyoming":
+            raise InputError(
+                "wind.format", fmt, "must be wyoming (University of Wyoming TEXT:LIST)"
+            )
+        sounding = read_wyoming(file)
+        return sounding, list(sounding.wind.altitude), sounding, []
+    speed = _number(table, "wind", speed_keys, 0.0, MAX_WIND)
+    heading = _number(table, "wind", direction, 0.0, 360.0)
+    if source == "constant":
+        return WindProfile.uniform(from_meteorological(speed, heading)), [], None, []
+    ref = _number(table, "wind", {"reference_height_m": 1.0}, 1.0, 1000.0)
+    if source == "power-law":
+        exponent = _number(table, "wind", {"exponent": 1.0}, 0.0, 1.0)
+        return PowerLaw(speed, ref, exponent, heading, ground), [], None, []
+    roughness = _number(table, "wind", {"roughness_m": 1.0}, 1e-5, 10.0)
+    if roughness >= ref:
+        raise InputError("wind.roughness_m", roughness, "must be below reference_height_m")
+    return LogLaw(speed, ref, roughness, heading, ground), [], None, []

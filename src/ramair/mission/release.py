@@ -1,0 +1,150 @@
+"""Release planning (§1): the computed air release point (CARP), the footprint of a release
+point, the margin to the target, and the heights where the wind outruns the canopy."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from ramair.environment import GeodeticPoint
+from ramair.frames import geodetic_to_ned, ned_to_geodetic
+from ramair.mission.geometry import GlideTable, glide_table, no_penetration_bands
+from ramair.mission.mission import Mission
+from ramair.quantities import Quantity, quantity
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A planned drop. Lengths in m; `drift` and `*_ned` are (north, east[, down]) offsets
+    from the target; `no_penetration` are (bottom, top) bands, m MSL."""
+
+    mission: Mission
+    reachable: bool
+    margin: float
+    footprint_radius: float
+    air_range: float
+    drift: np.ndarray
+    manoeuvre_height: float
+    carp: GeodeticPoint
+    release: GeodeticPoint
+    release_ned: np.ndarray
+    no_penetration: tuple[tuple[float, float], ...]
+    table: GlideTable = field(repr=False)
+    warnings: tuple[str, ...] = ()
+
+    QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
+        quantity("reachable", "target reachable"),
+        quantity("margin_m", "margin (− : shortfall)", "m", 0),
+        quantity("footprint_radius_m", "footprint radius R (above the approach height)", "m", 0),
+        quantity("air_range_m", "glide range in the air mass, to the ground", "m", 0),
+        quantity("manoeuvre_height_m", "manoeuvring height h_m", "m", 0),
+        quantity("L_D", "lift-to-drag ratio L/D (zero brakes)", "", 3),
+        quantity("drift_north_m", "wind drift, north", "m", 0),
+        quantity("drift_east_m", "wind drift, east", "m", 0),
+        quantity("drift_m", "wind drift", "m", 0),
+        quantity("carp.lat", "CARP latitude", "deg", 6),
+        quantity("carp.lon", "CARP longitude", "deg", 6),
+        quantity("release.lat", "release latitude", "deg", 6),
+        quantity("release.lon", "release longitude", "deg", 6),
+        quantity("release.altitude_m", "release altitude", "m MSL", 0),
+    )
+
+    def to_dict(self) -> dict:
+        from ramair import __version__
+
+        return {
+            "mission": self.mission.name,
+            "reachable": self.reachable,
+            "margin_m": self.margin,
+            "footprint_radius_m": self.footprint_radius,
+            "air_range_m": self.air_range,
+            "drift_north_m": float(self.drift[0]),
+            "drift_east_m": float(self.drift[1]),
+            "drift_m": float(np.hypot(*self.drift)),
+            "carp": self.carp.to_dict(),
+            "release": self.release.to_dict(),
+            "target": self.mission.target.to_dict(),
+            "manoeuvre_height_m": self.manoeuvre_height,
+            "L_D": self.table.L_D,
+            "no_penetration": [{"bottom_m": b, "top_m": t} for b, t in self.no_penetration],
+            "inputs_sha256": self.mission.inputs_hash,
+            "ramair_version": __version__,
+            "warnings": list(self.warnings),
+        }
+
+    def records(self) -> list[dict]:
+        """The column of air as used, bottom to top: wind, density, u, w and the drift
+        accumulated from the top of the glide down to each height (for CSV)."""
+        t = self.table
+        top = self.mission.release_altitude - self.mission.deployment_height_loss
+        drift = t.drift_below(top)
+        from ramair.wind import to_meteorological
+
+        speed, direction = to_meteorological(t.wind)
+        return [
+            {
+                "altitude_m": float(t.altitude[i]),
+                "density": float(t.density[i]),
+                "wind_north_m_s": float(t.wind[i, 0]),
+                "wind_east_m_s": float(t.wind[i, 1]),
+                "wind_speed_m_s": float(speed[i]),
+                "wind_direction_from_deg": float(direction[i]),
+                "u_m_s": float(t.u[i]),
+                "w_m_s": float(t.w[i]),
+                "drift_north_m": float(drift[i, 0]),
+                "drift_east_m": float(drift[i, 1]),
+            }
+            for i in range(t.altitude.size)
+        ]
+
+
+def plan(mission: Mission) -> Plan:
+    """Plan `mission`: the footprint, the drift, the CARP (target − drift, the release
+    point of greatest margin), the margin of the given release point (or of the CARP), and
+    the no-penetration bands between the release altitude and the ground."""
+    env = mission.environment
+    z_g = mission.target.altitude
+    h0 = mission.release_altitude
+    top = h0 - mission.deployment_height_loss
+    table = glide_table(mission.system, env, z_g, h0, mission.wind_knots)
+    radius = table.reach(z_g + mission.approach_height, top)
+    drift = table.drift(z_g, top)
+    # Horizontal positions are offsets on the ground's tangent plane at the target: a point's
+    # latitude and longitude are those of the ground beneath it, its altitude apart.
+    carp_ned = np.array([-drift[0], -drift[1], -(h0 - z_g)])
+    lat, lon, _ = ned_to_geodetic([carp_ned[0], carp_ned[1], 0.0], mission.target)
+    carp = GeodeticPoint(float(lat), float(lon), h0)
+    if mission.release_point is None:
+        release, release_ned = carp, carp_ned
+    else:
+        release = GeodeticPoint(*mission.release_point, h0)
+        ground = geodetic_to_ned(release.lat, release.lon, z_g, mission.target)
+        release_ned = np.array([ground[0], ground[1], -(h0 - z_g)])
+    miss = float(np.hypot(*(release_ned[:2] + drift)))
+    margin = radius - miss
+    bands = tuple(no_penetration_bands(table))
+    warnings = list(mission.warnings)
+    for bottom, top_band in bands:
+        warnings.append(
+            f"no penetration from {bottom:.0f} to {top_band:.0f} m MSL: the wind there is at "
+            "least the canopy's horizontal airspeed"
+        )
+    if margin < 0:
+        warnings.append(f"the target is out of reach: {-margin:.0f} m short")
+    return Plan(
+        mission=mission,
+        reachable=bool(margin >= 0),
+        margin=float(margin),
+        footprint_radius=radius,
+        air_range=table.reach(z_g, top),
+        drift=drift,
+        manoeuvre_height=top - mission.approach_height - z_g,
+        carp=carp,
+        release=release,
+        release_ned=np.asarray(release_ned, dtype=float),
+        no_penetration=bands,
+        table=table,
+        warnings=tuple(warnings),
+    )

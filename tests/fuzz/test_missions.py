@@ -1,0 +1,132 @@
+"""Mission files (TOML) and the wind files they name — profile CSVs and Wyoming soundings —
+mutated and corrupted, through `ramair plan`."""
+
+from __future__ import annotations
+
+import copy
+import tempfile
+from pathlib import Path
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ramair.mission.mission import TOP_KEYS
+from tests.fuzz import strategies as s
+from tests.fuzz.contract import EXAMPLES, check, examples
+
+MISSIONS = EXAMPLES / "missions"
+SOUNDING = MISSIONS / "norman-sounding.txt"
+MISSION_SCHEMA: dict[tuple, list[str]] = {
+    (): sorted(TOP_KEYS),
+    ("target",): ["lat", "lon", "elevation_m", "elevation_ft"],
+    ("release",): ["altitude_m", "altitude_ft", "lat", "lon"],
+    ("deployment",): ["height_loss_m", "height_loss_ft"],
+    ("approach",): ["height_m", "height_ft"],
+    ("wind",): [
+        "source",
+        "speed_m_s",
+        "speed_kt",
+        "direction_from_deg",
+        "reference_height_m",
+        "exponent",
+        "roughness_m",
+        "file",
+        "format",
+    ],
+}
+WINDS = [
+    {"source": "none"},
+    {"source": "constant", "speed_m_s": 12.0, "direction_from_deg": 250.0},
+    {
+        "source": "power-law",
+        "speed_m_s": 6.0,
+        "reference_height_m": 10.0,
+        "exponent": 0.14,
+        "direction_from_deg": 270.0,
+    },
+    {
+        "source": "log-law",
+        "speed_kt": 12.0,
+        "reference_height_m": 10.0,
+        "roughness_m": 0.03,
+        "direction_from_deg": 300.0,
+    },
+    {"source": "profile", "file": "profile.csv"},
+    {"source": "sounding", "format": "wyoming", "file": "sounding.txt"},
+]
+PROFILE = "altitude_m,speed_m_s,direction_from_deg\n0,5,200\n3000,20,250\n9000,40,270\n"
+
+
+def _base(wind: dict) -> dict:
+    doc = s.example_doc(MISSIONS / "standard-35000ft-20km.toml")
+    doc["system"] = str(EXAMPLES / "standard-300m2.toml")
+    doc["wind"] = copy.deepcopy(wind)
+    return doc
+
+
+def _plan(path: Path, folder: Path, data) -> list[str]:
+    args = ["plan", str(path)]
+    for option, name in (
+        ("--json", None),
+        ("--csv", "out.csv"),
+        ("--geojson", "out.geojson"),
+        ("--kml", "out.kml"),
+    ):
+        if data.draw(st.booleans(), label=option):
+            args += [option] if name is None else [option, str(folder / name)]
+    return args
+
+
+@settings(max_examples=examples(25))
+@given(wind=st.sampled_from(WINDS), data=st.data())
+def test_mutated_mission(wind, data):
+    doc = data.draw(
+        s.mutated(_base(wind), MISSION_SCHEMA, protected=frozenset({("system",)})), label="mission"
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        (folder / "profile.csv").write_text(PROFILE)
+        (folder / "sounding.txt").write_text(SOUNDING.read_text())
+        path = folder / "mission.toml"
+        path.write_text(s.dump_toml(doc), encoding="utf-8")
+        check(_plan(path, folder, data), folder)
+
+
+@settings(max_examples=examples(20))
+@given(kind=st.sampled_from(["profile", "sounding"]), data=st.data())
+def test_corrupted_wind_files(kind, data):
+    valid = (PROFILE if kind == "profile" else SOUNDING.read_text()).encode()
+    raw = data.draw(s.corrupted_bytes(valid), label="raw")
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        name = "profile.csv" if kind == "profile" else "sounding.txt"
+        (folder / name).write_bytes(raw)
+        path = folder / "mission.toml"
+        wind = WINDS[4] if kind == "profile" else WINDS[5]
+        path.write_text(s.dump_toml(_base(wind)), encoding="utf-8")
+        check(_plan(path, folder, data), folder)
+
+
+@settings(max_examples=examples(15))
+@given(
+    rows=st.lists(
+        st.tuples(
+            st.floats(-2000, 40000) | st.just(float("nan")),
+            st.floats(-10, 300) | st.just(float("inf")),
+            st.floats(-400, 800),
+        ),
+        min_size=0,
+        max_size=6,
+    ),
+    data=st.data(),
+)
+def test_generated_profiles(rows, data):
+    text = "altitude_m,speed_m_s,direction_from_deg\n" + "".join(
+        f"{a!r},{b!r},{c!r}\n" for a, b, c in rows
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        (folder / "profile.csv").write_text(text)
+        path = folder / "mission.toml"
+        path.write_text(s.dump_toml(_base(WINDS[4])), encoding="utf-8")
+        check(_plan(path, folder, data), folder)
