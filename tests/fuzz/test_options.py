@@ -84,6 +84,7 @@ COMMANDS = {
         {
             "--speed": s.float_text(5.0, 150.0),
             "--altitude": s.float_text(1.0, 20000.0),
+            "--ground": s.float_text(-1500.0, 7000.0),
             "--angle-deg": s.float_text(-90.0, 90.0),
             "--steps": s.int_text(8, 300),
             "--method": st.one_of(st.sampled_from(["cf", "added-mass"]), s.junk_text),

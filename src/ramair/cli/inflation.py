@@ -48,7 +48,16 @@ METHODS = ("cf", "added-mass")
 def inflate_cmd(
     file: SystemFile,
     speed: Annotated[float, typer.Option(help="Snatch speed at line stretch, m/s (up to 250).")],
-    altitude: Annotated[float, typer.Option(help="Altitude at line stretch, m (ISA, 0 to 25000).")],
+    altitude: Annotated[
+        float, typer.Option(help="Altitude at line stretch, m MSL (ISA, 0 to 25000).")
+    ],
+    ground: Annotated[
+        float,
+        typer.Option(
+            help="Elevation of the ground below, m MSL (-1000 to 6000): the opening ends "
+            "there; the density is the altitude's."
+        ),
+    ] = 0.0,
     angle_deg: Annotated[
         float, typer.Option(help="Flight-path angle below the horizontal, deg (0 level, 90 down).")
     ] = 0.0,
@@ -101,7 +110,13 @@ def inflate_cmd(
     system = load(file)
     schedule = load_reefing(reefing) if reefing else Reefing.unreefed(slider=not free)
     check_outputs((*inputs_of(file, system), *schedule.files), csv=csv_path, plot=plot)
-    result = inflate(system, deployment, method, schedule, steps=steps)
+    from ramair.environment import Environment
+
+    if not (-1000.0 <= ground <= 6000.0):
+        raise InputError("--ground", ground, "must be between -1000 and 6000 m")
+    result = inflate(
+        system, deployment, method, schedule, steps=steps, environment=Environment(ground=ground)
+    )
     finite(result.to_dict())  # before any file is written
     cols = result.history.columns(result.mass)
     write_csv(csv_path, [{k: float(v[i]) for k, v in cols.items()} for i in range(cols["t"].size)])

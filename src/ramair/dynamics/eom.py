@@ -73,8 +73,9 @@ N_STATE = 12
     P_DH,
     P_NH,
     P_CLQ,
-) = range(40)
-N_PARAM = 40
+    P_GROUND,
+) = range(41)
+N_PARAM = 41
 
 
 @njit(cache=True, inline="always", fastmath=True)
@@ -592,7 +593,7 @@ def run_batch(
                 code = NOT_FINITE
             elif abs(x[THETA]) > 1.396 or abs(x[PHI]) > 1.396:
                 code = TUMBLING
-            elif _payload_altitude(x, prm[P_RPX], prm[P_RPZ]) < 0.0:
+            elif _payload_altitude(x, prm[P_RPX], prm[P_RPZ]) < prm[P_GROUND]:
                 code = GROUND
             if (s + 1) % every == 0 or code != RUNNING:
                 r_slot = (s + 1 + every - 1) // every

@@ -9,7 +9,6 @@ import numpy as np
 
 from ramair.aero.model import AeroModel
 from ramair.aero.table import system_aero
-from ramair.atmosphere import density
 from ramair.dynamics.apparent_mass import ApparentMass, apparent_mass
 from ramair.dynamics.eom import (
     N_PARAM,
@@ -33,6 +32,7 @@ from ramair.dynamics.eom import (
     P_DBRAKE,
     P_DH,
     P_G,
+    P_GROUND,
     P_H0,
     P_IAIRX,
     P_IAIRY,
@@ -56,6 +56,7 @@ from ramair.dynamics.eom import (
     P_S,
     derivative,
 )
+from ramair.environment import Environment
 from ramair.errors import InputError
 from ramair.system import G0, System
 
@@ -140,10 +141,17 @@ class DynamicsModel:
 
     @classmethod
     def from_system(
-        cls, system: System, altitude: float = 0.0, lateral: LateralDerivatives | None = None
+        cls,
+        system: System,
+        altitude: float = 0.0,
+        lateral: LateralDerivatives | None = None,
+        environment: Environment | None = None,
     ) -> DynamicsModel:
         """The dynamics of `system`; apparent and enclosed masses are evaluated at
-        `altitude` (m) and scaled with density as the system climbs or descends."""
+        `altitude` (m) and scaled with density as the system climbs or descends.
+        environment: its atmosphere gives the density and its ground stops a run (default
+        ISA, ground at sea level); its wind is given to `simulate` as a profile."""
+        env = environment or Environment()
         if not system.payload.mass > 0:
             raise InputError(
                 "payload.mass", system.payload.mass, "the dynamics need a payload mass > 0 kg"
@@ -159,7 +167,7 @@ class DynamicsModel:
         if not system.payload.mass > 0:
             raise InputError("payload.mass", system.payload.mass, "must be > 0 for the dynamics")
         lateral = lateral or LateralDerivatives.defaults(aero)
-        rho_ref = float(density(altitude))
+        rho_ref = float(env.density(altitude))
         added = apparent_mass(system, rho_ref)
         a0, da, na = ALPHA_TABLE
         alpha = a0 + da * np.arange(na)
@@ -196,7 +204,8 @@ class DynamicsModel:
         prm[P_DBRAKE], prm[P_NBRAKE] = brakes[1] - brakes[0] if nb > 1 else 1.0, nb
         h0, dh, nh = RHO_TABLE
         prm[P_H0], prm[P_DH], prm[P_NH] = h0, dh, nh
-        rho_table = np.asarray(density(h0 + dh * np.arange(nh)), dtype=float)
+        rho_table = np.asarray(env.density(h0 + dh * np.arange(nh)), dtype=float)
+        prm[P_GROUND] = env.ground
         return cls(
             system=system,
             params=prm,

@@ -2,7 +2,8 @@
 how long. Example (examples/scenarios/flare-small.toml):
 
     system = "../small-36m2.toml"     # relative to the scenario file
-    altitude = 400.0                  # m, the canopy's at the start (ISA)
+    altitude = 400.0                  # m MSL, the canopy's at the start (ISA)
+    ground_elevation_m = 0.0          # m MSL: the run stops when the payload reaches it
     duration = 40.0                   # s
     dt = 0.02                         # s
     record_every = 5                  # steps between recorded rows
@@ -53,6 +54,7 @@ TOP_KEYS = {
     "gusts",
     "wind",
     "outputs",
+    "ground_elevation_m",
 }
 
 
@@ -72,6 +74,7 @@ class Scenario:
     outputs: tuple[str, ...] = ()
     source: str = ""
     system_file: str = ""
+    ground: float = 0.0  # m MSL: the run stops when the payload reaches it
 
     @property
     def files(self) -> tuple[Path, ...]:
@@ -169,6 +172,9 @@ def load_scenario(path: str | Path) -> Scenario:
     system_file = (path.parent / data["system"]).resolve()
     system = load_system(system_file)
     altitude = _num(data, "altitude", "", 400.0, low=-1000.0, high=30_000.0, unit=" m")
+    ground = _num(data, "ground_elevation_m", "", 0.0, low=-1000.0, high=6000.0, unit=" m")
+    if not altitude > ground:
+        raise InputError("altitude", altitude, f"must be above ground_elevation_m, {ground:g} m")
     duration = _num(data, "duration", "", None, positive=True, high=MAX_DURATION, unit=" s")
     dt = _num(data, "dt", "", 0.02, low=MIN_DT, high=10.0, unit=" s")
     every = data.get("record_every", 5)
@@ -281,6 +287,7 @@ def load_scenario(path: str | Path) -> Scenario:
         outputs=tuple(outputs),
         source=str(path),
         system_file=str(system_file),
+        ground=ground,
     )
 
 
@@ -290,8 +297,10 @@ def run_scenario(scenario: Scenario):
     from ramair.dynamics.integrate import simulate
     from ramair.dynamics.model import DynamicsModel
     from ramair.dynamics.modes import check_time_step
+    from ramair.environment import Environment
 
-    model = DynamicsModel.from_system(scenario.system, scenario.altitude)
+    env = Environment(wind=scenario.wind, ground=scenario.ground)
+    model = DynamicsModel.from_system(scenario.system, scenario.altitude, environment=env)
     check_time_step(model, scenario.dt, scenario.initial_brakes, scenario.altitude)
     w0 = scenario.wind.at(scenario.altitude)
     x0, _ = trimmed_state(

@@ -16,6 +16,7 @@ from typing import ClassVar
 import numpy as np
 
 from ramair.atmosphere import MAX_ALTITUDE, density
+from ramair.environment import Environment
 from ramair.errors import AnalysisError, InputError
 from ramair.inflation import kernel as K
 from ramair.inflation.reefing import Reefing
@@ -51,8 +52,8 @@ class Deployment:
             raise InputError(
                 "speed", self.speed, f"must be > 0 m/s and at most {MAX_SNATCH_SPEED:g} m/s"
             )
-        if not (np.isfinite(self.altitude) and 0.0 < self.altitude <= 25000.0):
-            raise InputError("altitude", self.altitude, "must be between 0 and 25,000 m")
+        if not (np.isfinite(self.altitude) and 0.0 <= self.altitude <= 25000.0):
+            raise InputError("altitude", self.altitude, "must be between 0 and 25,000 m MSL")
         if not (np.isfinite(self.angle) and abs(self.angle) <= math.pi / 2 + 1e-12):
             raise InputError(
                 "angle_deg", math.degrees(self.angle), "must be between -90 and 90 degrees"
@@ -180,8 +181,10 @@ def _method(method: str) -> int:
 
 
 def _inputs(system: System, reefing: Reefing, method: int, steps: int, after: float,
-            top: float, constant_speed: bool):  # fmt: skip
-    """The kernel's constants, stage arrays, signature and density table."""
+            top: float, constant_speed: bool, air=None):  # fmt: skip
+    """The kernel's constants, stage arrays, signature and density table. The kernel's
+    altitude is the height above the ground; `air` gives the density (kg/m³) at a height
+    above the ground (default ISA with the ground at sea level)."""
     if not (isinstance(steps, int | np.integer) and steps >= 8):
         raise InputError("steps", steps, "must be a whole number >= 8")
     if not (np.isfinite(after) and after >= 0):
@@ -204,7 +207,8 @@ def _inputs(system: System, reefing: Reefing, method: int, steps: int, after: fl
     else:
         sig_x = sig_c = np.empty(0)
     n_h = int(np.ceil((top + 20.0 - _H_LOW) / _DH)) + 1
-    rho_t = np.asarray(density(_H_LOW + _DH * np.arange(n_h)), dtype=float)
+    heights = _H_LOW + _DH * np.arange(n_h)
+    rho_t = np.asarray(density(heights) if air is None else air(heights), dtype=float)
     c = np.zeros(K.N_CONST)
     c[K.C_S0], c[K.C_D0], c[K.C_G] = system.canopy.area, system.canopy.nominal_diameter, G0
     c[K.C_CF], c[K.C_METHOD] = reefing.steady_force_coefficient, method
@@ -244,19 +248,32 @@ def inflate(
     steps: int = DEFAULT_STEPS,
     after: float = DEFAULT_AFTER,
     constant_speed: bool = False,
+    environment: Environment | None = None,
 ) -> Opening:
     """One opening from line stretch to `after` inflation times past full open (§9.3).
 
     system: its canopy area S0 and mass m (payload + canopy); method: "cf" (force
     coefficient) or "added-mass"; reefing: the stages (default: one slider-reefed stage,
     τ0 14); steps: RK4 steps per stage inflation; constant_speed: hold V and the path
-    (the infinite-mass limit). Raises AnalysisError if the opening cannot finish.
+    (the infinite-mass limit); environment: its atmosphere gives the density, and its
+    ground ends the opening (default ISA, ground at sea level), so that density altitude
+    and height above the ground are separate. Raises AnalysisError if the opening cannot
+    finish.
     """
     code = _method(method)
     reefing = reefing or Reefing.unreefed()
+    env = environment or Environment()
+    height = deployment.altitude - env.ground
+    if not height > 0:
+        raise InputError(
+            "altitude",
+            deployment.altitude,
+            f"must be above the ground's {env.ground:g} m (line stretch above the drop zone)",
+        )
     frac, tau0, ti_fixed, kind, value, c, sig_x, sig_c, rho_t = _inputs(
-        system, reefing, code, steps, after, deployment.altitude, constant_speed
-    )
+        system, reefing, code, steps, after, height, constant_speed,
+        air=lambda h: env.density(np.clip(env.ground + h, -5000.0, MAX_ALTITUDE)),
+    )  # fmt: skip
     m = system.mass
     if not m > 0:
         raise InputError(
@@ -268,7 +285,7 @@ def inflate(
     while True:
         rec = np.full((rows, K.N_REC), np.nan)
         K.open_case(
-            deployment.speed, th0, deployment.altitude, m, frac, tau0, ti_fixed, kind, value, c,
+            deployment.speed, th0, height, m, frac, tau0, ti_fixed, kind, value, c,
             sig_x, sig_c, rho_t, rec, summary,
         )  # fmt: skip
         if int(summary[K.S_STATUS]) != K.FULL:
@@ -284,11 +301,12 @@ def inflate(
     if reason:
         raise AnalysisError(f"the opening did not finish: {reason}")
     rec = rec[: int(summary[K.S_NREC])]
-    return _opening(method, system, deployment, reefing, summary, rec, c, m)
+    rec[:, K.R_H] += env.ground  # back to altitude MSL
+    return _opening(method, system, deployment, reefing, summary, rec, c, m, env)
 
 
-def _opening(method, system, deployment, reefing, summary, rec, c, m) -> Opening:
-    rho0 = float(density(deployment.altitude))
+def _opening(method, system, deployment, reefing, summary, rec, c, m, env) -> Opening:
+    rho0 = float(env.density(deployment.altitude))
     snatch = 0.5 * rho0 * deployment.speed**2 * c[K.C_CF] * system.canopy.area
     peaks = tuple(
         StagePeak(
@@ -326,7 +344,7 @@ def _opening(method, system, deployment, reefing, summary, rec, c, m) -> Opening
         full_open_time=float(summary[K.S_TFULL]),
         final_speed=float(summary[K.S_VFULL]),
         final_angle=math.pi / 2 - float(summary[K.S_THFULL]),
-        height_lost=deployment.altitude - float(summary[K.S_HFULL]),
+        height_lost=deployment.altitude - env.ground - float(summary[K.S_HFULL]),
         warnings=warnings,
         history=history,
     )
