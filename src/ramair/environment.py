@@ -50,6 +50,7 @@ class Environment:
         """Air density (kg/m³) at `altitude` (m MSL)."""
         return self.atmosphere.density(altitude)
 
-    def wind_at(self, altitude) -> np.ndarray:
-        """Air velocity (…, 3) NED (m/s) at `altitude` (m MSL)."""
-        return np.asarray(self.wind.at(altitude), dtype=float)
+    def wind_at(self, altitude, t=None, position=None) -> np.ndarray:
+        """Air velocity (…, 3) NED (m/s) at `altitude` (m MSL), time `t` (s) and NED
+        `position` (m); sources that depend on altitude only ignore the rest."""
+        return np.asarray(self.wind.at(altitude, t, position), dtype=float)

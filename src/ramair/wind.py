@@ -83,7 +83,11 @@ def gust_table(gusts: Sequence[Gust]) -> np.ndarray:
 
 @dataclass(frozen=True)
 class WindProfile:
-    """Steady air velocity (NED, m/s) against altitude (m), linear between the points."""
+    """Steady air velocity (NED, m/s) against altitude (m), linear between the points.
+
+    Every wind source answers `at(altitude, t=None, position=None)`: the air velocity at an
+    altitude (m MSL), time (s) and NED position (m); the sources here depend on altitude
+    only and ignore the rest (forecasts and turbulence will not)."""
 
     altitude: np.ndarray
     velocity: np.ndarray  # (n, 3)
@@ -105,7 +109,7 @@ class WindProfile:
         if v.shape != (h.size, 3):
             raise InputError("wind.velocity", v.shape, "needs one (north, east, down) per altitude")
 
-    def at(self, altitude: np.ndarray) -> np.ndarray:
+    def at(self, altitude: np.ndarray, t=None, position=None) -> np.ndarray:
         """Air velocity (…, 3) at `altitude` (m); constant beyond the ends."""
         h = np.asarray(altitude, dtype=float)
         return np.stack(
@@ -141,7 +145,7 @@ class PowerLaw:
     direction_from_deg: float
     ground: float = 0.0
 
-    def at(self, altitude: np.ndarray) -> np.ndarray:
+    def at(self, altitude: np.ndarray, t=None, position=None) -> np.ndarray:
         """Air velocity (…, 3) NED at `altitude` (m MSL)."""
         z = np.maximum(np.asarray(altitude, dtype=float) - self.ground, 1.0)
         speed = self.speed * (z / self.reference_height) ** self.exponent
@@ -162,7 +166,7 @@ class LogLaw:
     direction_from_deg: float
     ground: float = 0.0
 
-    def at(self, altitude: np.ndarray) -> np.ndarray:
+    def at(self, altitude: np.ndarray, t=None, position=None) -> np.ndarray:
         """Air velocity (…, 3) NED at `altitude` (m MSL)."""
         z = np.asarray(altitude, dtype=float) - self.ground
         ratio = np.log(np.maximum(z, self.roughness) / self.roughness)
@@ -252,7 +256,7 @@ class Sounding:
     dew_point: np.ndarray
     wind: WindProfile
 
-    def at(self, altitude: np.ndarray) -> np.ndarray:
+    def at(self, altitude: np.ndarray, t=None, position=None) -> np.ndarray:
         """The sounding's wind (…, 3) NED at `altitude` (m MSL)."""
         return self.wind.at(altitude)
 

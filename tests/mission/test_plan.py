@@ -295,3 +295,14 @@ def test_plan_writes_its_files_and_the_plot(tmp_path):
     assert "<kml" in files["kml"].read_text()
     assert files["csv"].read_text().startswith("altitude_m,density")
     assert files["png"].stat().st_size > 20_000
+
+
+def test_the_log_law_and_power_law_meet_their_reference_speeds():
+    from ramair.wind import LogLaw, PowerLaw
+
+    log = LogLaw(8.0, 10.0, 0.03, 270.0, ground=300.0)
+    assert np.hypot(*log.at(310.0)[:2]) == pytest.approx(8.0, rel=1e-12)
+    expected = 8.0 * math.log(1000.0 / 0.03) / math.log(10.0 / 0.03)
+    assert np.hypot(*log.at(1300.0)[:2]) == pytest.approx(expected, rel=1e-12)
+    power = PowerLaw(6.0, 10.0, 1 / 7, 0.0, ground=0.0)
+    assert power.at(640.0)[0] == pytest.approx(-6.0 * 64 ** (1 / 7), rel=1e-12)  # from the north

@@ -359,29 +359,6 @@ def derivative(
         out[U + i] = rhs[i]
 
 
-def body_to_earth(phi, th, psi):
-    """Body → earth rotation matrices (…, 3, 3) for 3-2-1 Euler angles."""
-    cph, sph, cth, sth, cps, sps = (
-        np.cos(phi),
-        np.sin(phi),
-        np.cos(th),
-        np.sin(th),
-        np.cos(psi),
-        np.sin(psi),
-    )
-    r = np.empty((*np.shape(phi), 3, 3))
-    r[..., 0, 0] = cth * cps
-    r[..., 0, 1] = sph * sth * cps - cph * sps
-    r[..., 0, 2] = cph * sth * cps + sph * sps
-    r[..., 1, 0] = cth * sps
-    r[..., 1, 1] = sph * sth * sps + cph * cps
-    r[..., 1, 2] = cph * sth * sps - sph * cps
-    r[..., 2, 0] = -sth
-    r[..., 2, 1] = sph * cth
-    r[..., 2, 2] = cph * cth
-    return r
-
-
 # ---------------------------------------------------------------------------------------------
 # Compiled integration kernels. They live beside the state derivative they inline so that
 # numba's on-disk cache, which tracks only the file a function is defined in, is refreshed

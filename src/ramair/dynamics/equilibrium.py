@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ramair.dynamics.eom import PSI, THETA, U, W, Z, body_to_earth
+from ramair.dynamics.eom import PSI, THETA, U, W, Z
 from ramair.dynamics.model import DynamicsModel
 from ramair.errors import AnalysisError
+from ramair.frames import body_to_ned
 from ramair.steady.trim import TrimResult, trim
 
 
@@ -46,7 +47,7 @@ def trimmed_state(
         V, a, th = z
         x = glide_state(V, a, th, altitude, heading)
         # add the wind to the ground-relative body velocity (wings level)
-        wb = body_to_earth(0.0, th, heading).T @ w
+        wb = body_to_ned(0.0, th, heading).T @ w
         x[U : U + 3] += wb
         return x
 

@@ -7,8 +7,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from ramair.dynamics.eom import PHI, PSI, THETA, P, Q, R, U, W, X, Z, body_to_earth
+from ramair.dynamics.eom import PHI, PSI, THETA, P, Q, R, U, W, X, Z
 from ramair.dynamics.integrate import TimeHistory
+from ramair.frames import body_to_ned
 from ramair.quantities import Quantity, quantity
 
 COLUMNS = (
@@ -39,7 +40,7 @@ def columns(history: TimeHistory, k: int = 0) -> dict[str, np.ndarray]:
     s = history.states[k]
     mu = history.model.system.rigging.angle
     r_p = history.model.payload_offset
-    rot = body_to_earth(s[:, PHI], s[:, THETA], s[:, PSI])
+    rot = body_to_ned(s[:, PHI], s[:, THETA], s[:, PSI])
     v_body = s[:, U : W + 1]
     # air-relative velocity of the canopy, body axes (α and γ are through the air)
     v_air = v_body - np.einsum("nji,nj->ni", rot, history.wind[k])
