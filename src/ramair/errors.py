@@ -51,3 +51,14 @@ class AnalysisError(RamairError):
 
 class NoSolutionError(AnalysisError):
     """A requested condition cannot be reached by the model (e.g. a lift coefficient)."""
+
+
+def check_keys(table: dict, allowed, where: str = "") -> None:
+    """Refuse a key of a file's `table` that is not `allowed`, naming it as `where.key`."""
+    for k in table:
+        if k not in allowed:
+            raise InputError(
+                f"{where}.{k}" if where else k,
+                table[k],
+                f"unknown key; allowed: {', '.join(sorted(allowed))}",
+            )

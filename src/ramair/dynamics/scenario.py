@@ -37,7 +37,7 @@ import numpy as np
 
 from ramair.dynamics.history import COLUMNS
 from ramair.dynamics.inputs import ControlSchedule, Ramp
-from ramair.errors import InputError
+from ramair.errors import InputError, check_keys
 from ramair.files import load_toml
 from ramair.system import System, load_system
 from ramair.wind import Gust, WindProfile, from_meteorological
@@ -147,14 +147,6 @@ def _numbers(value, field: str, allowed: str, low: float, high: float) -> np.nda
     return arr
 
 
-def _check_keys(table: dict, allowed: set, where: str) -> None:
-    for k in table:
-        if k not in allowed:
-            raise InputError(
-                f"{where}{k}", table[k], f"unknown key; allowed: {', '.join(sorted(allowed))}"
-            )
-
-
 def _text(table: dict, key: str, where: str, default: str) -> str:
     value = table.get(key, default)
     if not isinstance(value, str):
@@ -166,7 +158,7 @@ def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file."""
     path = Path(path)
     data = load_toml(path)
-    _check_keys(data, TOP_KEYS, "")
+    check_keys(data, TOP_KEYS, "")
     if "system" not in data or not isinstance(data["system"], str):
         raise InputError("system", data.get("system"), "required: the path of a system file")
     system_file = (path.parent / data["system"]).resolve()
@@ -196,11 +188,11 @@ def load_scenario(path: str | Path) -> Scenario:
             f"records {steps // every:,} rows; at most {MAX_RECORDED_ROWS:,} (record less often)",
         )
     init = _table(data, "initial")
-    _check_keys(init, {"brakes_deg", "heading_deg"}, "initial.")
+    check_keys(init, {"brakes_deg", "heading_deg"}, "initial")
     ramps = []
     for i, c in enumerate(_tables(data, "controls")):
         where = f"controls[{i}]."
-        _check_keys(c, {"start", "duration", "to_deg", "side"}, where)
+        check_keys(c, {"start", "duration", "to_deg", "side"}, where.rstrip("."))
         ramps.append(
             Ramp(
                 start=_num(c, "start", where, low=0.0, high=MAX_DURATION, unit=" s"),
@@ -213,7 +205,7 @@ def load_scenario(path: str | Path) -> Scenario:
     gusts = []
     for i, g in enumerate(_tables(data, "gusts")):
         where = f"gusts[{i}]."
-        _check_keys(g, {"kind", "start", "duration", "velocity", "rise"}, where)
+        check_keys(g, {"kind", "start", "duration", "velocity", "rise"}, where.rstrip("."))
         vel = _numbers(
             g.get("velocity"),
             f"{where}velocity",
@@ -245,7 +237,7 @@ def load_scenario(path: str | Path) -> Scenario:
     wind = WindProfile.calm()
     if "wind" in data:
         w = _table(data, "wind")
-        _check_keys(w, {"altitude", "speed", "direction_from_deg"}, "wind.")
+        check_keys(w, {"altitude", "speed", "direction_from_deg"}, "wind")
         for key in ("altitude", "speed", "direction_from_deg"):
             if key not in w:
                 raise InputError(

@@ -36,7 +36,7 @@ from pathlib import Path
 
 from ramair.atmosphere import SoundingAtmosphere, StandardAtmosphere
 from ramair.environment import Environment, GeodeticPoint
-from ramair.errors import InputError
+from ramair.errors import InputError, check_keys
 from ramair.files import load_toml, read_text
 from ramair.system import System, load_system
 from ramair.wind import (
@@ -121,18 +121,11 @@ def _number(table: dict, where: str, names: dict[str, float], low: float, high: 
     return si
 
 
-def _check_keys(table: dict, where: str, allowed: set[str]) -> None:
-    for k in table:
-        if k not in allowed:
-            path = f"{where}.{k}" if where else k
-            raise InputError(path, table[k], f"unknown key; allowed: {', '.join(sorted(allowed))}")
-
-
 def load_mission(path: str | Path) -> Mission:
     """Read and validate a mission file."""
     path = Path(path)
     data = load_toml(path)
-    _check_keys(data, "", TOP_KEYS)
+    check_keys(data, TOP_KEYS, "")
     texts = [read_text(path)]
     files = [path]
     if not isinstance(data.get("system"), str):
@@ -146,7 +139,7 @@ def load_mission(path: str | Path) -> Mission:
         raise InputError("name", name, "must be a string")
 
     target = _table(data, "target")
-    _check_keys(target, "target", {"lat", "lon", "elevation_m", "elevation_ft"})
+    check_keys(target, {"lat", "lon", "elevation_m", "elevation_ft"}, "target")
     elevation = _number(target, "target", {"elevation_m": 1.0, "elevation_ft": FOOT},
                         -500.0, 6000.0, 0.0)  # fmt: skip
     for key in ("lat", "lon"):
@@ -159,7 +152,7 @@ def load_mission(path: str | Path) -> Mission:
     )
 
     release = _table(data, "release")
-    _check_keys(release, "release", {"altitude_m", "altitude_ft", "lat", "lon"})
+    check_keys(release, {"altitude_m", "altitude_ft", "lat", "lon"}, "release")
     h0 = _number(release, "release", {"altitude_m": 1.0, "altitude_ft": FOOT}, -500.0, 15_000.0)
     point = None
     if ("lat" in release) != ("lon" in release):
@@ -170,11 +163,11 @@ def load_mission(path: str | Path) -> Mission:
             _number(release, "release", {"lon": 1.0}, -180.0, 180.0),
         )
     deployment = _table(data, "deployment", required=False)
-    _check_keys(deployment, "deployment", {"height_loss_m", "height_loss_ft"})
+    check_keys(deployment, {"height_loss_m", "height_loss_ft"}, "deployment")
     h_d = _number(deployment, "deployment", {"height_loss_m": 1.0, "height_loss_ft": FOOT},
                   0.0, 5000.0, 0.0)  # fmt: skip
     approach = _table(data, "approach", required=False)
-    _check_keys(approach, "approach", {"height_m", "height_ft"})
+    check_keys(approach, {"height_m", "height_ft"}, "approach")
     h_a = _number(approach, "approach", {"height_m": 1.0, "height_ft": FOOT}, 0.0, 2000.0, 0.0)
     if h0 - h_d - h_a <= elevation:
         raise InputError(
@@ -236,7 +229,7 @@ def _wind(table: dict, path: Path, ground: float, texts: list, files: list):
         "profile": {"source", "file"},
         "sounding": {"source", "file", "format"},
     }[source]
-    _check_keys(table, "wind", allowed)
+    check_keys(table, allowed, "wind")
     if source == "none":
         return WindProfile.calm(), [], None, []
     if source in ("profile", "sounding"):
