@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 from ambiance import Atmosphere as _Ambiance
@@ -56,12 +57,18 @@ R_DRY = 287.05287
 EPSILON = 0.622
 
 
+#: Standard gravity (m/s²) and the Earth radius of the geopotential convention (m).
+G_STANDARD = 9.80665
+R_EARTH = 6_356_766.0
+
+
 @dataclass(frozen=True)
 class StandardAtmosphere:
-    """ISA, optionally hotter or colder by `temperature_offset` (K) at every altitude.
+    """ISA, optionally hotter or colder by `temperature_offset` ΔT (K) at every altitude.
 
-    An ISA+ΔT day keeps ISA's pressure at each geometric altitude (the approximation
-    planners use) and so has density ρ = p_ISA/(R·(T_ISA + ΔT)).
+    The ISA+ΔT column is in hydrostatic balance with sea-level pressure 101,325 Pa: with
+    geopotential height H, ln(p/p_ISA) = −(g0/R)·∫₀ᴴ [1/(T_ISA + ΔT) − 1/T_ISA] dH', and
+    ρ = p/(R·(T_ISA + ΔT)). Altitudes are geometric (MSL), not pressure altitudes.
     """
 
     temperature_offset: float = 0.0
@@ -76,9 +83,24 @@ class StandardAtmosphere:
         """Air density (kg/m³) at geometric `altitude` (m MSL)."""
         if self.temperature_offset == 0.0:
             return density(altitude)
-        air = isa(altitude)
-        rho = air.pressure / (R_DRY * (air.temperature + self.temperature_offset))
+        h = np.asarray(altitude, dtype=float)
+        air = isa(h)
+        grid, log_ratio = _hot_day_pressure(self.temperature_offset)
+        p = air.pressure * np.exp(np.interp(h, grid, log_ratio))
+        rho = p / (R_DRY * (air.temperature + self.temperature_offset))
         return float(rho) if np.ndim(rho) == 0 else rho
+
+
+@cache
+def _hot_day_pressure(offset: float) -> tuple[np.ndarray, np.ndarray]:
+    """ln(p/p_ISA) of an ISA+ΔT column on a 10 m grid of geometric altitude, −5 to 81 km."""
+    h = np.arange(MIN_ALTITUDE, MAX_ALTITUDE, 10.0)
+    H = R_EARTH * h / (R_EARTH + h)
+    t = isa(h).temperature
+    f = 1.0 / (t + offset) - 1.0 / t
+    cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(H))])
+    at_sea_level = np.interp(0.0, h, cumulative)
+    return h, -(G_STANDARD / R_DRY) * (cumulative - at_sea_level)
 
 
 def virtual_temperature(temperature, pressure, dew_point) -> np.ndarray:

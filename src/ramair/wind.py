@@ -203,6 +203,12 @@ def read_profile_csv(path, field: str = "wind.file") -> WindProfile:
     columns = set(rows[0])
     if "altitude_m" not in columns:
         raise InputError(field, shown, "needs the column altitude_m")
+    if {"speed_m_s", "direction_from_deg"} <= columns and {"north_m_s", "east_m_s"} & columns:
+        raise InputError(
+            field,
+            shown,
+            "give speed_m_s and direction_from_deg, or north_m_s and east_m_s, not both",
+        )
     if {"speed_m_s", "direction_from_deg"} <= columns:
         kind = ("speed_m_s", "direction_from_deg")
     elif {"north_m_s", "east_m_s"} <= columns:
@@ -277,10 +283,12 @@ def read_wyoming(path, field: str = "wind.file") -> Sounding:
     if header is None:
         raise InputError(field, shown, "no header line 'PRES HGHT TEMP …' (Wyoming TEXT:LIST)")
     names = lines[header].split()
-    if "DRCT" not in names or "SKNT" not in names:
-        raise InputError(field, shown, "the sounding has no wind columns (DRCT and SKNT)")
+    # Older listings give the speed in knots (SKNT), newer ones in m/s (SPED).
+    speed_column = "SKNT" if "SKNT" in names else "SPED"
+    if "DRCT" not in names or speed_column not in names:
+        raise InputError(field, shown, "the sounding has no wind columns (DRCT and SKNT or SPED)")
     station = next((ln.strip() for ln in lines[:header] if ln.strip() and "---" not in ln), "")
-    rows = []
+    rows, line_of = [], []  # the values, and each row's line in the file
     body = lines[header + 1 :]
     started = False
     for k, line in enumerate(body, start=header + 2):
@@ -297,6 +305,7 @@ def read_wyoming(path, field: str = "wind.file") -> Sounding:
         cells = [text[i : i + 7].strip() for i in range(0, 7 * len(names), 7)]
         try:
             rows.append([float(c) if c else np.nan for c in cells])
+            line_of.append(k)
         except ValueError:
             raise InputError(
                 field, shown, f"line {k}: expected numbers in 7-character columns"
@@ -304,7 +313,7 @@ def read_wyoming(path, field: str = "wind.file") -> Sounding:
     if not rows:
         raise InputError(field, shown, "has no data rows under its header")
     data = np.array(rows)
-    col = {name: data[:, names.index(name)] for name in names if name in _WYOMING}
+    col = {name: data[:, names.index(name)] for name in names if name in (*_WYOMING, "SPED")}
     keep = np.isfinite(col["PRES"]) & np.isfinite(col["HGHT"]) & np.isfinite(col["TEMP"])
     if keep.sum() < 2:
         raise InputError(field, shown, "needs at least two levels with pressure and temperature")
@@ -315,15 +324,22 @@ def read_wyoming(path, field: str = "wind.file") -> Sounding:
             raise InputError(
                 field,
                 shown,
-                f"{name} must rise (pressure fall) level by level; not at level "
-                f"{int(np.flatnonzero(keep)[bad[0] + 1]) + 1}",
+                f"line {line_of[np.flatnonzero(keep)[bad[0] + 1]]}: {name} must rise (and "
+                "pressure fall) from level to level",
             )
-    windy = np.isfinite(col["DRCT"]) & np.isfinite(col["SKNT"]) & np.isfinite(h)
+    speed = col[speed_column] * (KNOT if speed_column == "SKNT" else 1.0)
+    windy = np.isfinite(col["DRCT"]) & np.isfinite(speed) & np.isfinite(h)
     if windy.sum() < 2:
         raise InputError(field, shown, "needs at least two levels with a wind (DRCT and SKNT)")
-    direction, knots = col["DRCT"][windy], col["SKNT"][windy]
-    if np.any((direction < 0) | (direction > 360)) or np.any(knots < 0):
-        raise InputError(field, shown, "wind directions must be 0 to 360° and speeds >= 0")
+    direction, speed = col["DRCT"][windy], speed[windy]
+    bad = np.flatnonzero((direction < 0) | (direction > 360) | (speed < 0) | (speed > MAX_WIND))
+    if bad.size:
+        raise InputError(
+            field,
+            shown,
+            f"line {line_of[np.flatnonzero(windy)[bad[0]]]}: wind directions must be 0 to "
+            f"360° and speeds 0 to {MAX_WIND:g} m/s",
+        )
     hw = h[windy]
     if np.any(np.diff(hw) <= 0):
         raise InputError(field, shown, "the wind levels' heights must rise")
@@ -334,5 +350,5 @@ def read_wyoming(path, field: str = "wind.file") -> Sounding:
         altitude=h[keep],
         temperature=col["TEMP"][keep] + 273.15,
         dew_point=dew[keep] + 273.15,
-        wind=WindProfile(hw, from_meteorological(knots * KNOT, direction)),
+        wind=WindProfile(hw, from_meteorological(speed, direction)),
     )

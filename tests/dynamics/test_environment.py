@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from ramair.atmosphere import StandardAtmosphere, density
+from ramair.dynamics.eom import P_RHO_REF
 from ramair.dynamics.model import DynamicsModel
 from ramair.dynamics.scenario import load_scenario, run_scenario
 from ramair.environment import Environment
@@ -21,12 +23,10 @@ def test_the_environment_sets_the_density():
         system, 400.0, environment=Environment(atmosphere=StandardAtmosphere(20.0))
     )
     air = StandardAtmosphere(20.0)
-    assert hot.rho_table[0] / isa.rho_table[0] == pytest.approx(
-        air.density(-500.0) / density(-500.0), rel=1e-9
-    )
-    assert air.density(400.0) / density(400.0) == pytest.approx(
-        (273.15 + 15 - 0.0065 * 400) / (273.15 + 35 - 0.0065 * 400), rel=1e-4
-    )
+    h = np.arange(hot.rho_table.size) * 10.0 - 500.0  # the model's table: −500 m by 10 m
+    assert hot.rho_table == pytest.approx(air.density(h), rel=1e-12)
+    assert isa.rho_table == pytest.approx(density(h), rel=1e-12)
+    assert hot.params[P_RHO_REF] == pytest.approx(air.density(400.0), rel=1e-12)
 
 
 def test_a_raised_ground_ends_the_run_there(tmp_path):

@@ -306,3 +306,87 @@ def test_the_log_law_and_power_law_meet_their_reference_speeds():
     assert np.hypot(*log.at(1300.0)[:2]) == pytest.approx(expected, rel=1e-12)
     power = PowerLaw(6.0, 10.0, 1 / 7, 0.0, ground=0.0)
     assert power.at(640.0)[0] == pytest.approx(-6.0 * 64 ** (1 / 7), rel=1e-12)  # from the north
+
+
+def test_a_hot_isa_day_is_in_hydrostatic_balance():
+    from scipy.integrate import solve_ivp
+
+    from ramair.atmosphere import StandardAtmosphere
+
+    dT, R = 20.0, 287.05287
+
+    def dp(z, p):  # dp/dz = −p·g(z)/(R·T), T = T_ISA + ΔT, g falling with height
+        g = 9.80665 * (6_356_766.0 / (6_356_766.0 + z)) ** 2
+        return -p * g / (R * (float(Atmosphere(z).temperature[0]) + dT))
+
+    sol = solve_ivp(dp, [0.0, 10_668.0], [101_325.0], rtol=1e-10, atol=1e-6, dense_output=True)
+    hot = StandardAtmosphere(dT)
+    for z in (0.0, 3000.0, 10_668.0):
+        expected = sol.sol(z)[0] / (R * (float(Atmosphere(z).temperature[0]) + dT))
+        assert hot.density(z) == pytest.approx(expected, rel=1e-6)
+    # at sea level the pressure is ISA's, so the density falls as T: 288.15/308.15
+    assert hot.density(0.0) / float(Atmosphere(0.0).density[0]) == pytest.approx(
+        288.15 / 308.15, rel=1e-9
+    )
+    # aloft the warm column holds more air above each height: denser than ISA at 35,000 ft
+    assert hot.density(10_668.0) > float(Atmosphere(10_668.0).density[0])
+
+
+def test_profile_and_sounding_details(tmp_path):
+    (tmp_path / "both.csv").write_text(
+        "altitude_m,speed_m_s,direction_from_deg,north_m_s,east_m_s\n0,5,270,0,5\n9000,6,270,0,6\n"
+    )
+    result = run_cli("plan", mission_file(tmp_path, 'source = "profile"\nfile = "both.csv"'))
+    assert result.exit_code == 2 and "not both" in result.stderr
+    # a newer listing gives the speed in m/s (SPED): the same wind as the knots of SKNT
+    text = SOUNDING.read_text()
+    lines = text.splitlines()
+    header = next(k for k, ln in enumerate(lines) if ln.split()[:2] == ["PRES", "HGHT"])
+    out = []
+    for k, ln in enumerate(lines):
+        if k == header:
+            ln = ln.replace("SKNT", "SPED")
+        elif k > header + 2 and len(ln) >= 56 and ln[49:56].strip():
+            try:
+                ln = ln[:49] + f"{float(ln[49:56]) * KNOT:7.2f}" + ln[56:]
+            except ValueError:
+                pass
+        out.append(ln)
+    (tmp_path / "sped.txt").write_text("\n".join(out) + "\n")
+    from ramair.wind import read_wyoming
+
+    a, b = read_wyoming(SOUNDING), read_wyoming(tmp_path / "sped.txt")
+    assert b.wind.velocity == pytest.approx(a.wind.velocity, abs=0.01)
+    lines = text.splitlines()
+    row = next(
+        k
+        for k, ln in enumerate(lines)
+        if ln[42:49].strip() and ln[:7].strip()[:1].isdigit() and k > header + 2
+    )
+    lines[row] = lines[row][:42] + "    450" + lines[row][49:]
+    (tmp_path / "bad.txt").write_text("\n".join(lines) + "\n")
+    result = run_cli("plan", mission_file(tmp_path, 'source = "sounding"\nfile = "bad.txt"'))
+    assert result.exit_code == 2 and f"line {row + 1}" in result.stderr, result.stderr
+
+
+def test_a_release_point_far_beyond_any_glide_is_refused(tmp_path):
+    result = run_cli("plan", mission_file(tmp_path, release="lat = -35.18\nlon = 82.56"))
+    assert result.exit_code == 2 and "km from the target" in result.stderr
+
+
+def test_the_cone_rings_move_upwind_with_height_and_the_geometry_is_well_formed(tmp_path):
+    from ramair.mission.export import kml_text, rings
+
+    wind = 'source = "constant"\nspeed_m_s = 10\ndirection_from_deg = 270'
+    p = plan(load_mission(mission_file(tmp_path, wind)))
+    cone = rings(p)
+    east = [r["centre"][1] for r in cone]
+    assert east[0] < east[1] < east[2] < 0  # upwind (west) of the target, more so higher up
+    top = cone[0]
+    expected = -p.table.drift(TARGET[2], top["height_m"])[1]
+    assert top["centre"][1] == pytest.approx(expected)
+    ring = next(f for f in geojson(p)["features"] if f["properties"]["kind"] == "footprint")
+    xy = np.array(ring["geometry"]["coordinates"][0])
+    signed = 0.5 * np.sum(xy[:-1, 0] * xy[1:, 1] - xy[1:, 0] * xy[:-1, 1])
+    assert signed > 0  # anticlockwise, RFC 7946 §3.1.6
+    assert "<altitudeMode>absolute</altitudeMode>" in kml_text(p)

@@ -19,7 +19,8 @@ RING_FRACTIONS = (0.75, 0.5, 0.25)
 def _circle(plan: Plan, centre_ne: np.ndarray, radius: float) -> list[list[float]]:
     """[lon, lat] around a circle of `radius` (m) about a (north, east) offset from the
     target, closed (first point repeated)."""
-    theta = np.linspace(0.0, 2 * np.pi, CIRCLE_POINTS + 1)
+    # anticlockwise seen from above, as RFC 7946 asks of outer rings
+    theta = np.linspace(2 * np.pi, 0.0, CIRCLE_POINTS + 1)
     ned = np.column_stack(
         [
             centre_ne[0] + radius * np.cos(theta),
@@ -39,19 +40,17 @@ def _geo(plan: Plan, ned) -> list[float]:
 
 
 def rings(plan: Plan) -> list[dict]:
-    """Footprint rings: for a system that has drifted with the wind from the release point
-    down to a height on its way, the circle it can still reach from there — centre the
-    position then plus the drift still to come, radius the glide still left above the
-    approach height. Each: height_m (MSL), centre (north, east) from the target, radius_m."""
+    """§1's cone, drawn at heights on the way down: at height h, the positions from which
+    the system can still reach the target — centre the target less the drift still to come
+    below h, radius the glide left above the approach height. Each: height_m (MSL), centre
+    (north, east) from the target, radius_m."""
     m, t = plan.mission, plan.table
     z_g, top = m.target.altitude, m.release_altitude - m.deployment_height_loss
     out = []
     for f in RING_FRACTIONS:
         h = z_g + m.approach_height + f * (top - z_g - m.approach_height)
-        centre = plan.release_ned[:2] + t.drift(h, top) + t.drift(z_g, h)
-        out.append(
-            {"height_m": h, "centre": centre, "radius_m": t.reach(z_g + m.approach_height, h)}
-        )
+        radius = t.reach(z_g + m.approach_height, h)
+        out.append({"height_m": h, "centre": -t.drift(z_g, h), "radius_m": radius})
     return out
 
 
@@ -149,13 +148,15 @@ def kml_text(plan: Plan) -> str:
     import simplekml
 
     doc = simplekml.Kml(name=plan.mission.name)
-    desc = (
-        f"ramair {_properties(plan, '')['ramair_version']}; inputs {plan.mission.inputs_hash[:12]}"
-    )
+    version = _properties(plan, "")["ramair_version"]
+    desc = f"ramair {version}; inputs sha256 {plan.mission.inputs_hash}"
     for feature in geojson(plan)["features"]:
         g, props = feature["geometry"], feature["properties"]
         if g["type"] == "Point":
-            doc.newpoint(name=props["kind"], coords=[tuple(g["coordinates"])], description=desc)
+            point = doc.newpoint(
+                name=props["kind"], coords=[tuple(g["coordinates"])], description=desc
+            )
+            point.altitudemode = simplekml.AltitudeMode.absolute
         elif g["type"] == "Polygon":
             doc.newpolygon(
                 name=props["kind"],
@@ -163,7 +164,8 @@ def kml_text(plan: Plan) -> str:
                 description=desc,
             )
         else:
-            doc.newlinestring(
+            line = doc.newlinestring(
                 name=props["kind"], coords=[tuple(c) for c in g["coordinates"]], description=desc
             )
+            line.altitudemode = simplekml.AltitudeMode.absolute
     return doc.kml()

@@ -95,8 +95,14 @@ def _table(data: dict, key: str, required: bool = True) -> dict:
     return value
 
 
-def _number(table: dict, where: str, names: dict[str, float], low: float, high: float,
-            default: float | None = None) -> float:  # fmt: skip
+def _number(
+    table: dict,
+    where: str,
+    names: dict[str, float],
+    low: float,
+    high: float,
+    default: float | None = None,
+) -> float:
     """The value of the first of `names` (key → factor to SI) present, within [low, high]."""
 
     def at(key: str) -> str:
@@ -115,10 +121,24 @@ def _number(table: dict, where: str, names: dict[str, float], low: float, high: 
         raise InputError(at(key), v, "must be a finite number")
     si = float(v) * names[key]
     if not low <= si <= high:
-        unit = key.rsplit("_", 1)[-1]
         lo, hi = low / names[key], high / names[key]
-        raise InputError(at(key), v, f"must be between {lo:.6g} and {hi:.6g} {unit}")
+        raise InputError(at(key), v, f"must be between {lo:.6g} and {hi:.6g}{_unit(key)}")
     return si
+
+
+def _unit(key: str) -> str:
+    """The unit a key's name carries, for messages (`altitude_ft` → ' ft')."""
+    for suffix, unit in (
+        ("_m_s", " m/s"),
+        ("_kt", " kt"),
+        ("_ft", " ft"),
+        ("_deg", "°"),
+        ("_k", " K"),
+        ("_m", " m"),
+    ):
+        if key.endswith(suffix):
+            return unit
+    return "°" if key in ("lat", "lon") else ""
 
 
 def load_mission(path: str | Path) -> Mission:
@@ -140,8 +160,9 @@ def load_mission(path: str | Path) -> Mission:
 
     target = _table(data, "target")
     check_keys(target, {"lat", "lon", "elevation_m", "elevation_ft"}, "target")
-    elevation = _number(target, "target", {"elevation_m": 1.0, "elevation_ft": FOOT},
-                        -500.0, 6000.0, 0.0)  # fmt: skip
+    elevation = _number(
+        target, "target", {"elevation_m": 1.0, "elevation_ft": FOOT}, -500.0, 6000.0, 0.0
+    )
     for key in ("lat", "lon"):
         if key not in target:
             raise InputError(f"target.{key}", None, "required field is missing")
@@ -164,8 +185,9 @@ def load_mission(path: str | Path) -> Mission:
         )
     deployment = _table(data, "deployment", required=False)
     check_keys(deployment, {"height_loss_m", "height_loss_ft"}, "deployment")
-    h_d = _number(deployment, "deployment", {"height_loss_m": 1.0, "height_loss_ft": FOOT},
-                  0.0, 5000.0, 0.0)  # fmt: skip
+    h_d = _number(
+        deployment, "deployment", {"height_loss_m": 1.0, "height_loss_ft": FOOT}, 0.0, 5000.0, 0.0
+    )
     approach = _table(data, "approach", required=False)
     check_keys(approach, {"height_m", "height_ft"}, "approach")
     h_a = _number(approach, "approach", {"height_m": 1.0, "height_ft": FOOT}, 0.0, 2000.0, 0.0)
@@ -177,8 +199,9 @@ def load_mission(path: str | Path) -> Mission:
             f"+ deployment {h_d:g} m + approach {h_a:g} m",
         )
 
-    wind, knots, sounding, warnings = _wind(_table(data, "wind", required=False), path,
-                                            elevation, texts, files)  # fmt: skip
+    wind, knots, sounding, warnings = _wind(
+        _table(data, "wind", required=False), path, elevation, texts, files
+    )
     choice = data.get("atmosphere", "sounding" if sounding is not None else "isa")
     if choice not in ("isa", "sounding"):
         raise InputError("atmosphere", choice, "must be isa or sounding")
@@ -193,6 +216,11 @@ def load_mission(path: str | Path) -> Mission:
         )
     else:
         atmosphere = StandardAtmosphere(offset)
+    if sounding is not None and choice == "sounding" and h0 > sounding.altitude[-1] + 1.0:
+        warnings.append(
+            f"the sounding's temperatures stop at {sounding.altitude[-1]:.0f} m; above them the "
+            "air is ISA's shape, matched to the top level"
+        )
     if knots and (h0 > max(knots) + 1.0 or elevation < min(knots) - 1.0):
         warnings.append(
             f"the wind data span {min(knots):.0f}–{max(knots):.0f} m; beyond them the wind "

@@ -9,6 +9,7 @@ from typing import ClassVar
 import numpy as np
 
 from ramair.environment import GeodeticPoint
+from ramair.errors import InputError
 from ramair.frames import geodetic_to_ned, ned_to_geodetic
 from ramair.mission.geometry import GlideTable, glide_table, no_penetration_bands
 from ramair.mission.mission import Mission
@@ -100,6 +101,11 @@ class Plan:
         ]
 
 
+#: The farthest a release point may be from the target, m: the plan's tangent plane is
+#: within a metre of the ground's distances out to here, and no canopy glides farther.
+MAX_OFFSET = 200_000.0
+
+
 def plan(mission: Mission) -> Plan:
     """Plan `mission`: the footprint, the drift, the CARP (target − drift, the release
     point of greatest margin), the margin of the given release point (or of the CARP), and
@@ -121,6 +127,14 @@ def plan(mission: Mission) -> Plan:
     else:
         release = GeodeticPoint(*mission.release_point, h0)
         ground = geodetic_to_ned(release.lat, release.lon, z_g, mission.target)
+        # the straight-line distance, so that a point over the horizon is not taken as near
+        if np.linalg.norm(ground) > MAX_OFFSET:
+            raise InputError(
+                "release.lat",
+                release.lat,
+                f"puts the release {np.linalg.norm(ground) / 1000:.0f} km from the "
+                f"target; at most {MAX_OFFSET / 1000:.0f} km (the plane the plan is drawn on)",
+            )
         release_ned = np.array([ground[0], ground[1], -(h0 - z_g)])
     miss = float(np.hypot(*(release_ned[:2] + drift)))
     margin = radius - miss

@@ -239,13 +239,24 @@ def plan_figure(plan, title: str = ""):
     )
     theta = np.linspace(0.0, 2 * np.pi, 145)
     centre = plan.release_ned[:2] + plan.drift
-    for r in rings(plan):
+    for k, r in enumerate(rings(plan)):
+        c = r["centre"]
         ax_m.plot(
-            (centre[1] + r["radius_m"] * np.sin(theta)) / 1000,
-            (centre[0] + r["radius_m"] * np.cos(theta)) / 1000,
+            (c[1] + r["radius_m"] * np.sin(theta)) / 1000,
+            (c[0] + r["radius_m"] * np.cos(theta)) / 1000,
             ":",
-            color="0.6",
-            lw=0.8,
+            color="0.5",
+            lw=0.9,
+            label="cone: where the target is still in reach at a height" if k == 0 else None,
+        )
+        ax_m.annotate(
+            f"{r['height_m'] / 1000:.1f} km",
+            (
+                (c[1] + r["radius_m"] * np.sin(0.6)) / 1000,
+                (c[0] + r["radius_m"] * np.cos(0.6)) / 1000,
+            ),
+            fontsize=7,
+            color="0.4",
         )
     ax_m.plot(
         (centre[1] + plan.footprint_radius * np.sin(theta)) / 1000,
