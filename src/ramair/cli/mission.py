@@ -13,6 +13,7 @@ from ramair.cli.common import (
     JsonFlag,
     check_outputs,
     command,
+    inputs_of,
     finite,
     plot_option,
     plots,
@@ -53,7 +54,9 @@ def plan_cmd(
     from ramair.mission.export import geojson_text, kml_text
 
     mission = load_mission(mission_file)
-    check_outputs(mission.files, geojson=geojson, kml=kml, csv=csv_path, plot=plot)
+    warn(mission.system.warnings())
+    inputs = (*mission.files, *inputs_of(None, mission.system))
+    check_outputs(inputs, geojson=geojson, kml=kml, csv=csv_path, plot=plot)
     result = plan(mission)
     data = finite(result.to_dict())
     rows = result.records()
