@@ -750,3 +750,13 @@ def test_a_scenario_column_named_twice_is_refused(tmp_path):
     path = tmp_path / "twice.toml"
     path.write_text(f'system = "{SMALL}"\nduration = 1.0\noutputs = ["t", "t"]\n')
     refused(run_cli("simulate", path, "--out", tmp_path / "o"), "outputs", "twice")
+
+
+def test_typer_exits_pass_through_the_contract_untouched():
+    import typer
+
+    from ramair.cli.common import reported
+
+    with pytest.raises(typer.Exit) as stop, reported():
+        raise typer.Exit(0)
+    assert stop.value.exit_code == 0

@@ -76,7 +76,10 @@ def _contract(options: Mapping[str, str] | None) -> Iterator[None]:
     except MemoryError:
         fail("out of memory: ask for fewer points, steps or trajectories", FAILED)
     except Exception as exc:
-        if os.environ.get("RAMAIR_DEBUG"):
+        # Typer's own exits and usage errors pass through: it reports them itself.
+        if type(exc).__module__.split(".")[0] in ("typer", "click") or os.environ.get(
+            "RAMAIR_DEBUG"
+        ):
             raise
         where = exc.__traceback__
         while where is not None and where.tb_next is not None:
