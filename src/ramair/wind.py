@@ -352,3 +352,117 @@ def read_wyoming(path, field: str = "wind.file") -> Sounding:
         dew_point=dew[keep] + 273.15,
         wind=WindProfile(hw, from_meteorological(speed, direction)),
     )
+
+
+#: Names a forecast file may give its coordinates and fields (GRIB via cfgrib, netCDF).
+_FORECAST_NAMES = {
+    "lat": ("latitude", "lat"),
+    "lon": ("longitude", "lon"),
+    "level": ("isobaricInhPa", "level", "pressure_level", "plev", "isobaric"),
+    "time": ("valid_time", "time"),
+}
+
+
+def dew_point_from_humidity(temperature, pressure, specific=None, relative=None) -> np.ndarray:
+    """Dew point (K) from the specific humidity q (kg/kg) or the relative humidity (%), at
+    temperature (K) and pressure (Pa): the vapour pressure e = q·p/(ε + (1 − ε)·q) or
+    RH·e_s(T), then the inverse of Bolton's e = 611.2·exp(17.67·Td/(Td + 243.5))."""
+    t = np.asarray(temperature, dtype=float)
+    p = np.asarray(pressure, dtype=float)
+    if specific is not None:
+        q = np.clip(np.asarray(specific, dtype=float), 1e-12, None)
+        e = q * p / (0.622 + 0.378 * q)
+    else:
+        tc = t - 273.15
+        e = (
+            np.clip(np.asarray(relative, dtype=float), 1e-6, None)
+            / 100.0
+            * 611.2
+            * np.exp(17.67 * tc / (tc + 243.5))
+        )
+    x = np.log(e / 611.2)
+    return 243.5 * x / (17.67 - x) + 273.15
+
+
+def read_forecast(path, lat: float, lon: float, time=None, field: str = "wind.file") -> Sounding:
+    """A forecast on pressure levels (netCDF, or GRIB through cfgrib) as a sounding at one
+    place and time: u and v (m/s), temperature t (K), specific (q) or relative (r) humidity
+    where given, and height as geopotential height gh (m) or geopotential z (m²/s², over
+    g0); interpolated bilinearly to (lat, lon) and linearly in `time` (numpy datetime64 or
+    ISO text; default the file's only time)."""
+    import xarray as xr
+
+    shown = str(path)
+    engine = "cfgrib" if str(path).lower().endswith((".grib", ".grib2", ".grb", ".grb2")) else None
+    try:
+        ds = xr.open_dataset(path, engine=engine)
+    except FileNotFoundError:
+        raise InputError(field, shown, "cannot be read: no such file") from None
+    except Exception as exc:  # the readers raise many kinds for a file that is not theirs
+        raise InputError(field, shown, f"is not a forecast file xarray can read ({exc})") from None
+    with ds:
+
+        def name(kind):
+            return next((n for n in _FORECAST_NAMES[kind] if n in ds.coords or n in ds.dims), None)
+
+        coords = {k: name(k) for k in _FORECAST_NAMES}
+        for kind in ("lat", "lon", "level"):
+            if coords[kind] is None:
+                raise InputError(
+                    field, shown, f"has no {kind} coordinate ({', '.join(_FORECAST_NAMES[kind])})"
+                )
+        missing = [v for v in ("u", "v", "t") if v not in ds]
+        if missing:
+            raise InputError(
+                field, shown, f"has no {', '.join(missing)} field (wind u, v and temperature t)"
+            )
+        if "gh" not in ds and "z" not in ds:
+            raise InputError(field, shown, "has no height: give gh (m) or z (m²/s²)")
+        where = {}
+        for kind, value in (("lat", lat), ("lon", lon)):
+            c = ds[coords[kind]].values
+            if not (c.min() <= value <= c.max()):
+                raise InputError(
+                    field,
+                    shown,
+                    f"the drop zone's {kind} {value:g} lies outside the grid "
+                    f"({c.min():g} to {c.max():g})",
+                )
+            where[coords[kind]] = value
+        if coords["time"] is not None and ds[coords["time"]].size > 1:
+            times = ds[coords["time"]].values
+            if time is None:
+                raise InputError(field, shown, "holds several times: give the mission's wind.time")
+            t = np.datetime64(time)
+            if not (times.min() <= t <= times.max()):
+                raise InputError(
+                    field,
+                    shown,
+                    f"time {time} lies outside the file ({times.min()} to {times.max()})",
+                )
+            where[coords["time"]] = t
+        at = ds.interp(where)
+        if coords["time"] is not None and coords["time"] in at.dims:
+            at = at.isel({coords["time"]: 0})
+        level_hpa = at[coords["level"]].values.astype(float)
+        height = at["gh"].values if "gh" in at else at["z"].values / 9.80665
+        order = np.argsort(-level_hpa)  # the ground first
+        p = level_hpa[order] * 100.0
+        h = geometric_height(np.asarray(height, dtype=float)[order])
+        temperature = np.asarray(at["t"].values, dtype=float)[order]
+        if "q" in at:
+            dew = dew_point_from_humidity(temperature, p, specific=at["q"].values[order])
+        elif "r" in at:
+            dew = dew_point_from_humidity(temperature, p, relative=at["r"].values[order])
+        else:
+            dew = np.full(p.size, np.nan)
+        u = np.asarray(at["u"].values, dtype=float)[order]
+        v = np.asarray(at["v"].values, dtype=float)[order]
+    values = np.column_stack([h, p, temperature, u, v])
+    if not np.all(np.isfinite(values)):
+        raise InputError(field, shown, "has missing values at the drop zone")
+    if np.any(np.diff(h) <= 0):
+        raise InputError(field, shown, "its heights do not rise as the pressure falls")
+    # u is the eastward and v the northward wind: the air's velocity, north, east, down
+    wind = WindProfile(h, np.column_stack([v, u, np.zeros_like(u)]))
+    return Sounding("forecast", p, h, temperature, dew, wind)

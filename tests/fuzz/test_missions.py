@@ -130,3 +130,18 @@ def test_generated_profiles(rows, data):
         path = folder / "mission.toml"
         path.write_text(s.dump_toml(_base(WINDS[4])), encoding="utf-8")
         check(_plan(path, folder, data), folder)
+
+
+@settings(max_examples=examples(10))
+@given(data=st.data())
+def test_corrupted_forecast_files(data):
+    from tests.mission.test_forecast import write_forecast
+
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        valid = write_forecast(folder / "valid.nc").read_bytes()
+        (folder / "fc.nc").write_bytes(data.draw(s.corrupted_bytes(valid), label="raw"))
+        path = folder / "mission.toml"
+        wind = {"source": "forecast", "file": "fc.nc", "time": "2026-12-15T12:00"}
+        path.write_text(s.dump_toml(_base(wind)), encoding="utf-8")
+        check(_plan(path, folder, data), folder)

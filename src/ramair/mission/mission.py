@@ -18,21 +18,26 @@ the approach reserve, and the wind and air — the inputs of `ramair plan`.
     height_m = 100.0                      # h_a, or height_ft
     [wind]
     source = "sounding"                   # none | constant | power-law | log-law | profile
-    format = "wyoming"                    #   | sounding
+    format = "wyoming"                    #   | sounding | forecast
     file = "sounding.txt"
 
 Wind tables by source: constant — `speed_m_s` (or `speed_kt`), `direction_from_deg`;
 power-law — those at `reference_height_m` above ground, and `exponent`; log-law — those at
 `reference_height_m`, and `roughness_m`; profile — `file`, a CSV (`ramair.wind`);
-sounding — `file`, Wyoming TEXT:LIST. Feet and knots are converted once, here.
+sounding — `file`, Wyoming TEXT:LIST; forecast — `file` on pressure levels (netCDF, or GRIB
+if cfgrib is installed) and `time` (read at the target, `ramair.wind.read_forecast`). Feet
+and knots are converted once, here.
 """
 
 from __future__ import annotations
 
+import datetime
 import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 from ramair.atmosphere import SoundingAtmosphere, StandardAtmosphere
 from ramair.environment import Environment, GeodeticPoint
@@ -47,6 +52,7 @@ from ramair.wind import (
     PowerLaw,
     WindProfile,
     from_meteorological,
+    read_forecast,
     read_profile_csv,
     read_wyoming,
 )
@@ -62,7 +68,7 @@ TOP_KEYS = {
     "approach",
     "wind",
 }
-WIND_SOURCES = ("none", "constant", "power-law", "log-law", "profile", "sounding")
+WIND_SOURCES = ("none", "constant", "power-law", "log-law", "profile", "sounding", "forecast")
 
 
 @dataclass(frozen=True)
@@ -200,7 +206,12 @@ def load_mission(path: str | Path) -> Mission:
         )
 
     wind, knots, sounding, warnings = _wind(
-        _table(data, "wind", required=False), path, elevation, texts, files
+        _table(data, "wind", required=False),
+        path,
+        elevation,
+        texts,
+        files,
+        (target_point.lat, target_point.lon),
     )
     choice = data.get("atmosphere", "sounding" if sounding is not None else "isa")
     if choice not in ("isa", "sounding"):
@@ -208,7 +219,7 @@ def load_mission(path: str | Path) -> Mission:
     offset = _number(data, "", {"temperature_offset_k": 1.0}, -60.0, 60.0, 0.0)
     if choice == "sounding":
         if sounding is None:
-            raise InputError("atmosphere", choice, 'needs [wind] source = "sounding"')
+            raise InputError("atmosphere", choice, 'needs [wind] source = "sounding" or "forecast"')
         if "temperature_offset_k" in data:
             raise InputError("temperature_offset_k", offset, "applies only to atmosphere = isa")
         atmosphere = SoundingAtmosphere.from_levels(
@@ -242,7 +253,7 @@ def load_mission(path: str | Path) -> Mission:
     )
 
 
-def _wind(table: dict, path: Path, ground: float, texts: list, files: list):
+def _wind(table: dict, path: Path, ground: float, texts: list, files: list, place=(0.0, 0.0)):
     """The wind source of a mission's [wind] table: (source, knots, sounding, warnings)."""
     source = table.get("source", "none")
     if source not in WIND_SOURCES:
@@ -256,14 +267,36 @@ def _wind(table: dict, path: Path, ground: float, texts: list, files: list):
         "log-law": {"source", *speed_keys, *direction, "reference_height_m", "roughness_m"},
         "profile": {"source", "file"},
         "sounding": {"source", "file", "format"},
+        "forecast": {"source", "file", "time"},
     }[source]
     check_keys(table, allowed, "wind")
     if source == "none":
         return WindProfile.calm(), [], None, []
-    if source in ("profile", "sounding"):
+    if source in ("profile", "sounding", "forecast"):
         if not isinstance(table.get("file"), str):
             raise InputError("wind.file", table.get("file"), "required: the path of a file")
         file = (path.parent / table["file"]).resolve()
+    if source == "forecast":
+        time = table.get("time")
+        if time is not None:
+            if not isinstance(time, str | datetime.datetime):
+                raise InputError(
+                    "wind.time", time, "must be a date and time, e.g. 2026-12-15T12:00"
+                )
+            try:
+                time = np.datetime64(str(time).replace("Z", "").replace(" ", "T"))
+            except ValueError:
+                raise InputError(
+                    "wind.time", time, "must be a date and time, e.g. 2026-12-15T12:00"
+                ) from None
+        try:
+            texts.append(hashlib.sha256(file.read_bytes()).hexdigest())
+        except OSError:
+            raise InputError("wind.file", str(file), "cannot be read") from None
+        files.append(file)
+        forecast = read_forecast(file, place[0], place[1], time)
+        return forecast, list(forecast.wind.altitude), forecast, []
+    if source in ("profile", "sounding"):
         texts.append(read_text(file, "wind.file"))
         files.append(file)
         if source == "profile":

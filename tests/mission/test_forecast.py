@@ -1,0 +1,123 @@
+"""Forecast files (netCDF on pressure levels) as a wind source: written here from a known
+analytic field, read back at the drop zone, and planned on."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+from scipy.integrate import quad
+
+from ramair.errors import InputError
+from ramair.mission import load_mission, plan
+from ramair.steady.trim import trim
+from ramair.wind import geometric_height, read_forecast
+from tests.conftest import run_cli
+from tests.mission.test_plan import STANDARD, TARGET, mission_file
+
+LEVELS = np.array([1000.0, 925.0, 850.0, 700.0, 500.0, 400.0, 300.0, 250.0, 200.0])  # hPa
+LATS = np.array([34.0, 34.5, 35.0, 35.5, 36.0])
+LONS = np.array([-98.0, -97.5, -97.0])
+TIMES = np.array(["2026-12-15T12:00", "2026-12-15T18:00"], dtype="datetime64[ns]")
+
+
+def field(level_hpa, lat, lon, hours):
+    """The analytic field: a warm column (ISA + 8 K), geopotential height from it, a wind
+    that grows with height and varies linearly in latitude, longitude and time."""
+    p = level_hpa * 100.0
+    t = 288.15 + 8.0 - 0.0065 * 44330.8 * (1 - (p / 101325.0) ** 0.190263)
+    t = np.maximum(t, 216.65 + 8.0)
+    gh = 44330.8 * (1 - (p / 101325.0) ** 0.190263) * (t / (t - 8.0)) ** 0.5
+    u = 5.0 + 0.003 * gh + 2.0 * (lat - 35.0) + 0.5 * hours / 6.0
+    v = 2.0 - 0.001 * gh + 1.0 * (lon + 97.5)
+    q = 0.008 * (p / 101325.0) ** 3
+    return t, gh, u, v, q
+
+
+def write_forecast(path, drop=()):
+    p, la, lo = np.meshgrid(LEVELS, LATS, LONS, indexing="ij")
+    data = {k: [] for k in ("t", "gh", "u", "v", "q")}
+    for hours in (0.0, 6.0):
+        t, gh, u, v, q = field(p, la, lo, hours)
+        for k, arr in zip(data, (t, gh, u, v, q), strict=True):
+            data[k].append(arr)
+    dims = ("time", "isobaricInhPa", "latitude", "longitude")
+    ds = xr.Dataset(
+        {k: (dims, np.stack(vals)) for k, vals in data.items() if k not in drop},
+        coords={"time": TIMES, "isobaricInhPa": LEVELS, "latitude": LATS, "longitude": LONS},
+    )
+    ds.to_netcdf(path)
+    return path
+
+
+def test_the_forecast_at_the_drop_zone_is_the_field_there(tmp_path):
+    path = write_forecast(tmp_path / "fc.nc")
+    s = read_forecast(path, TARGET[0], TARGET[1], "2026-12-15T15:00")
+    t, gh, u, v, q = field(LEVELS, TARGET[0], TARGET[1], 3.0)
+    assert s.pressure == pytest.approx(LEVELS * 100.0)
+    assert s.altitude == pytest.approx(geometric_height(gh), rel=1e-9)
+    assert s.temperature == pytest.approx(t, rel=1e-9)
+    assert s.wind.velocity[:, 1] == pytest.approx(u, rel=1e-6)  # east
+    assert s.wind.velocity[:, 0] == pytest.approx(v, rel=1e-6, abs=1e-9)  # north
+    # the density of the forecast's air: p/(R·T_v) with T_v from q
+    from ramair.atmosphere import SoundingAtmosphere
+
+    air = SoundingAtmosphere.from_levels(s.altitude, s.pressure, s.temperature, s.dew_point)
+    r = q / (1 - q)
+    tv = t * (1 + r / 0.622) / (1 + r)
+    expected = LEVELS * 100.0 / (287.05287 * tv)
+    assert air.density(s.altitude) == pytest.approx(expected, rel=0.005)
+
+
+def test_a_plan_in_the_forecast_drifts_as_its_integral(tmp_path):
+    write_forecast(tmp_path / "fc.nc")
+    wind = 'source = "forecast"\nfile = "fc.nc"\ntime = "2026-12-15T12:00"'
+    mission = load_mission(mission_file(tmp_path, wind))
+    p = plan(mission)
+    _, gh, u, v, _ = field(LEVELS, TARGET[0], TARGET[1], 0.0)
+    z = geometric_height(gh)
+    sys_trim = trim(mission.system, 0.0, 0.0)
+
+    def w(a):
+        return sys_trim.w * math.sqrt(sys_trim.density / float(mission.environment.density(a)))
+
+    top = 35000 * 0.3048 - 300.0
+    for k, comp in ((0, v), (1, u)):
+        expected, _ = quad(
+            lambda a, c=comp: np.interp(a, z, c) / w(a),
+            TARGET[2],
+            top,
+            points=list(z[(z > TARGET[2]) & (z < top)]),
+            limit=400,
+        )
+        assert p.drift[k] == pytest.approx(expected, rel=0.005)
+    assert STANDARD.exists()
+
+
+@pytest.mark.parametrize(
+    ("drop", "extra", "expected"),
+    [
+        (("u",), 'time = "2026-12-15T12:00"', "no u field"),
+        ((), 'time = "2026-12-16T12:00"', "outside the file"),
+        ((), "", "several times"),
+    ],
+)
+def test_bad_forecasts_say_what_is_missing(tmp_path, drop, extra, expected):
+    write_forecast(tmp_path / "fc.nc", drop)
+    wind = f'source = "forecast"\nfile = "fc.nc"\n{extra}'
+    result = run_cli("plan", mission_file(tmp_path, wind))
+    assert result.exit_code == 2, result.stderr
+    assert expected in result.stderr and "fc.nc" in result.stderr
+
+
+def test_a_drop_zone_outside_the_grid_is_refused(tmp_path):
+    path = write_forecast(tmp_path / "fc.nc")
+    result = run_cli(
+        "plan",
+        mission_file(tmp_path, 'source = "forecast"\nfile = "fc.nc"\ntime = "2026-12-15T12:00"'),
+    )
+    assert result.exit_code == 0, result.stderr  # the target itself lies inside
+    with pytest.raises(InputError, match="outside the grid"):
+        read_forecast(path, 40.0, -97.44, "2026-12-15T12:00")
