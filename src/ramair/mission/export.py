@@ -32,6 +32,12 @@ def _circle(plan: Plan, centre_ne: np.ndarray, radius: float) -> list[list[float
     return [[float(a), float(b)] for a, b in zip(lon, lat, strict=True)]
 
 
+def _lar_ring(plan: Plan) -> list[list[float]]:
+    """The LAR's [lon, lat] vertices, closed and anticlockwise seen from above."""
+    ring = [[float(lon), float(lat)] for lat, lon in plan.lar[::-1]]
+    return [*ring, ring[0]]
+
+
 def _geo(plan: Plan, ned) -> list[float]:
     """[lon, lat, altitude MSL] of a NED offset: the ground beneath it, and its altitude."""
     ned = np.asarray(ned, dtype=float)
@@ -118,6 +124,25 @@ def geojson(plan: Plan) -> dict:
                 ),
             }
             for r in rings(plan)
+        ),
+        *(
+            [
+                {
+                    "type": "Feature",
+                    "geometry": {
+                        "type": "Polygon",
+                        "coordinates": [_lar_ring(plan)],
+                    },
+                    "properties": _properties(
+                        plan,
+                        "LAR",
+                        lar_margin_m=plan.mission.lar_margin,
+                        altitude_m=m.release_altitude,
+                    ),
+                }
+            ]
+            if plan.lar is not None
+            else []
         ),
         {
             "type": "Feature",

@@ -67,6 +67,7 @@ TOP_KEYS = {
     "deployment",
     "approach",
     "wind",
+    "plan",
 }
 WIND_SOURCES = ("none", "constant", "power-law", "log-law", "profile", "sounding", "forecast")
 
@@ -85,6 +86,7 @@ class Mission:
     approach_height: float
     environment: Environment
     wind_knots: tuple[float, ...]  # the wind data's own altitudes, m MSL
+    lar_margin: float  # m: the LAR's release points reach the target with at least this
     inputs_hash: str  # sha256 of the texts of every file read
     files: tuple[Path, ...]
     warnings: tuple[str, ...] = ()
@@ -197,6 +199,9 @@ def load_mission(path: str | Path) -> Mission:
     approach = _table(data, "approach", required=False)
     check_keys(approach, {"height_m", "height_ft"}, "approach")
     h_a = _number(approach, "approach", {"height_m": 1.0, "height_ft": FOOT}, 0.0, 2000.0, 0.0)
+    planning = _table(data, "plan", required=False)
+    check_keys(planning, {"lar_margin_m"}, "plan")
+    lar_margin = _number(planning, "plan", {"lar_margin_m": 1.0}, 0.0, 50_000.0, 0.0)
     if h0 - h_d - h_a <= elevation:
         raise InputError(
             "release.altitude_m",
@@ -247,6 +252,7 @@ def load_mission(path: str | Path) -> Mission:
         approach_height=h_a,
         environment=Environment(atmosphere, wind, elevation, target_point),
         wind_knots=tuple(knots),
+        lar_margin=lar_margin,
         inputs_hash=hashlib.sha256("\0".join(texts).encode()).hexdigest(),
         files=tuple(files),
         warnings=tuple(warnings),

@@ -11,6 +11,7 @@ import numpy as np
 from ramair.environment import GeodeticPoint
 from ramair.errors import InputError
 from ramair.frames import geodetic_to_ned, ned_to_geodetic
+from ramair.mission.envelope import BrakeEnvelope, brake_envelope
 from ramair.mission.geometry import GlideTable, glide_table, no_penetration_bands
 from ramair.mission.mission import Mission
 from ramair.quantities import Quantity, quantity
@@ -33,6 +34,8 @@ class Plan:
     release_ned: np.ndarray
     no_penetration: tuple[tuple[float, float], ...]
     table: GlideTable = field(repr=False)
+    envelope: BrakeEnvelope | None = field(default=None, repr=False)
+    lar: np.ndarray | None = field(default=None, repr=False)  # (m, 2) lat, lon
     warnings: tuple[str, ...] = ()
 
     QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
@@ -70,6 +73,9 @@ class Plan:
             "manoeuvre_height_m": self.manoeuvre_height,
             "L_D": self.table.L_D,
             "no_penetration": [{"bottom_m": b, "top_m": t} for b, t in self.no_penetration],
+            "lar": [[float(a), float(b)] for a, b in self.lar] if self.lar is not None else [],
+            "lar_margin_m": self.mission.lar_margin,
+            "brake_gain_max_m": float(np.max(self.envelope.gain)) if self.envelope else 0.0,
             "inputs_sha256": self.mission.inputs_hash,
             "ramair_version": __version__,
             "warnings": list(self.warnings),
@@ -114,7 +120,13 @@ def plan(mission: Mission) -> Plan:
     z_g = mission.target.altitude
     h0 = mission.release_altitude
     top = h0 - mission.deployment_height_loss
-    table = glide_table(mission.system, env, z_g, h0, mission.wind_knots)
+    approach_top = z_g + mission.approach_height
+    table = glide_table(mission.system, env, z_g, h0, (*mission.wind_knots, approach_top, top))
+    envelope = brake_envelope(mission.system, table, z_g, approach_top, top)
+    lar_ne = -envelope.boundary(mission.lar_margin)
+    lar_lat, lar_lon, _ = ned_to_geodetic(
+        np.column_stack([lar_ne, np.zeros(len(lar_ne))]), mission.target
+    )
     radius = table.reach(z_g + mission.approach_height, top)
     drift = table.drift(z_g, top)
     # Horizontal positions are offsets on the ground's tangent plane at the target: a point's
@@ -160,5 +172,7 @@ def plan(mission: Mission) -> Plan:
         release_ned=np.asarray(release_ned, dtype=float),
         no_penetration=bands,
         table=table,
+        envelope=envelope,
+        lar=np.column_stack([lar_lat, lar_lon]),
         warnings=tuple(warnings),
     )

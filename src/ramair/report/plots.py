@@ -264,6 +264,19 @@ def plan_figure(plan, title: str = ""):
         color="C0",
         label=f"footprint, R {plan.footprint_radius / 1000:.1f} km",
     )
+    if plan.lar is not None:
+        from ramair.frames import geodetic_to_ned
+
+        lar = geodetic_to_ned(
+            plan.lar[:, 0], plan.lar[:, 1], plan.mission.target.altitude, plan.mission.target
+        )
+        ax_m.fill(
+            lar[:, 1] / 1000,
+            lar[:, 0] / 1000,
+            color="C2",
+            alpha=0.12,
+            label="LAR: release points that reach the target",
+        )
     path = drift_path(plan)
     ax_m.plot(
         path[:, 1] / 1000, path[:, 0] / 1000, "--", color="C1", label="drift with the wind alone"
