@@ -53,8 +53,5 @@ class Quantity:
         return data
 
 
-def quantity(
-    key: str, label: str, unit: str = "", digits: int | None = 4, heading: str = ""
-) -> Quantity:
-    """Shorthand for `Quantity`, so that declarations read as one line each."""
-    return Quantity(key, label, unit, digits, heading)
+#: Shorthand for `Quantity`, so that declarations read as one line each.
+quantity = Quantity

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ramair.errors import InputError
+from ramair.errors import InputError, check_keys
 from ramair.files import load_toml, read_csv_rows
 
 #: Dimensionless inflation times τ0 = Vs·ti/D0 of §9.3.
@@ -240,11 +240,7 @@ def load_reefing(path: str | Path) -> Reefing:
     """Read and validate a reefing schedule (TOML); a force table is relative to the file."""
     path = Path(path)
     data = load_toml(path, "reefing")
-    unknown = set(data) - TOP_KEYS
-    if unknown:
-        raise InputError(
-            sorted(unknown)[0], None, f"unknown key; allowed: {', '.join(sorted(TOP_KEYS))}"
-        )
+    check_keys(data, TOP_KEYS)
     raw = data.get("stages")
     if not isinstance(raw, list) or not raw:
         raise InputError("stages", raw, "give at least one [[stages]] table")
@@ -253,12 +249,7 @@ def load_reefing(path: str | Path) -> Reefing:
         at = f"stages[{i + 1}]"
         if not isinstance(table, dict):
             raise InputError(at, table, "must be a table")
-        bad = set(table) - STAGE_KEYS
-        if bad:
-            key = sorted(bad)[0]
-            raise InputError(
-                f"{at}.{key}", None, f"unknown key; allowed: {', '.join(sorted(STAGE_KEYS))}"
-            )
+        check_keys(table, STAGE_KEYS, at)
         if "area_fraction" not in table:
             raise InputError(f"{at}.area_fraction", None, "required field is missing")
         values = {}
