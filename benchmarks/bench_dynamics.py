@@ -3,6 +3,10 @@
 Reports the compile time (numba caches the compiled kernels on disk, so a second process
 starts warm), one 600 s trajectory at dt = 0.02 s as a multiple of real time, and a batch
 of N trajectories × 600 s (default 1000) in trajectory-steps per second on all cores.
+
+The machine this runs on is shared and its speed wanders by up to 2× within an hour, so a
+fixed compiled workload (ten libm calls a point, the kind of arithmetic the derivative
+does) is timed beside the figures: compare runs by it, not by the clock alone.
 """
 
 from __future__ import annotations
@@ -12,6 +16,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 from ramair.dynamics.equilibrium import trimmed_state
 from ramair.dynamics.inputs import ControlSchedule, Ramp
@@ -20,6 +25,29 @@ from ramair.dynamics.model import DynamicsModel
 from ramair.system import load_system
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+@njit
+def _reference_work(xs):  # pragma: no cover - compiled
+    acc = 0.0
+    for a in xs:
+        b, c = 1.1 * a, 0.9 * a
+        acc += np.cos(a) + np.sin(a) + np.cos(b) + np.sin(b) + np.cos(c) + np.sin(c)
+        acc += np.arctan2(a, 1.0 + b) + np.arctan2(b, 1.0 + c) + np.arctan2(c, 1.0 + a)
+        acc += np.arcsin(0.3 * a)
+    return acc
+
+
+def machine_reference() -> float:
+    """ns per point of `_reference_work` (lower is a faster machine; best of five)."""
+    xs = np.random.default_rng(0).uniform(-0.5, 0.5, 1_000_000)
+    _reference_work(xs[:10])
+    best = np.inf
+    for _ in range(5):
+        t0 = time.perf_counter()
+        _reference_work(xs)
+        best = min(best, time.perf_counter() - t0)
+    return best / xs.size * 1e9
 
 
 def main(n: int = 1000) -> None:
@@ -36,10 +64,10 @@ def main(n: int = 1000) -> None:
         t0 = time.perf_counter()
         h = simulate(model, x0, 600.0, 0.02, controls=flare, record_every=50)
         times.append(time.perf_counter() - t0)
-    dt = sorted(times)[3]
+    dt, best = sorted(times)[3], min(times)
     print(
-        f"one trajectory, 600 s at dt 0.02 s (30,000 RK4 steps): {dt * 1e3:.1f} ms "
-        f"= {600.0 / dt:,.0f}× real time (status: {h.reason()})"
+        f"one trajectory, 600 s at dt 0.02 s (30,000 RK4 steps): median {dt * 1e3:.1f} ms "
+        f"= {600.0 / dt:,.0f}× real time, best {600.0 / best:,.0f}× (status: {h.reason()})"
     )
     rng = np.random.default_rng(1)
     schedules = [
@@ -56,6 +84,7 @@ def main(n: int = 1000) -> None:
     print(
         f"{n} trajectories × 600 s in one batch: {dt:.1f} s = {steps / dt:,.0f} trajectory-steps/s"
     )
+    print(f"machine reference: {machine_reference():.0f} ns a point (140 on a quiet day)")
 
 
 if __name__ == "__main__":

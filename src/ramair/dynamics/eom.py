@@ -31,6 +31,10 @@ from ramair.wind import GUST_ONE_MINUS_COSINE
 # State layout.
 X, Y, Z, PHI, THETA, PSI, U, V, W, P, Q, R = range(12)
 N_STATE = 12
+#: Floating-point liberties of the compiled kernels: fused multiply-adds, reciprocals for
+#: repeated divisors, no signed zeros. Not "nnan"/"ninf": a diverging run must still be
+#: seen (np.isfinite), and not "afn": glibc's own sincos and atan2 are faster here.
+FAST = {"nsz", "arcp", "contract"}
 
 # Parameter layout (a float64 vector, so one compiled kernel serves every system).
 (
@@ -69,11 +73,17 @@ N_STATE = 12
     P_NH,
     P_CLQ,
     P_GROUND,
-) = range(35)
+    P_PAYLOAD_FIXED,
+) = range(36)
 #: The apparent-mass matrix (6 × 6, row-major, about C, at the reference density) follows:
 #: [p_a; h_a] = A·[v_r; ω] — diagonal for Lissaman & Brown, coupled for Barrows.
-P_AM = 35
-N_PARAM = P_AM + 36
+P_AM = 36
+#: Then the inverse of the whole mass matrix in closed form (`model.mass_matrix_inverse`):
+#: M(s) = M_0 + s·M_ρ with s = ρ/ρ_ref, and M(1) = L Lᵀ, L⁻¹ M_ρ L⁻ᵀ = Q Λ Qᵀ, so that
+#: M(s)⁻¹ = B diag(1/(1 + (s − 1) λ_i)) Bᵀ with B = L⁻ᵀ Q (36, row-major) and λ (6).
+P_MINV_B = P_AM + 36
+P_MINV_L = P_MINV_B + 36
+N_PARAM = P_MINV_L + 6
 
 
 @njit(cache=True, inline="always", fastmath=True)
@@ -114,35 +124,7 @@ def _cross(a0, a1, a2, b0, b1, b2):
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
-@njit(cache=True, fastmath=True)
-def _solve6(A, x):  # pragma: no cover - compiled
-    """Solve the 6×6 system A·y = x in place (Gaussian elimination, partial pivoting);
-    A is destroyed and x holds y on return."""
-    n = 6
-    for k in range(n):
-        piv = k
-        big = abs(A[k, k])
-        for i in range(k + 1, n):
-            if abs(A[i, k]) > big:
-                big = abs(A[i, k])
-                piv = i
-        if piv != k:
-            for j in range(n):
-                A[k, j], A[piv, j] = A[piv, j], A[k, j]
-            x[k], x[piv] = x[piv], x[k]
-        for i in range(k + 1, n):
-            f = A[i, k] / A[k, k]
-            for j in range(k, n):
-                A[i, j] -= f * A[k, j]
-            x[i] -= f * x[k]
-    for k in range(n - 1, -1, -1):
-        s = x[k]
-        for j in range(k + 1, n):
-            s -= A[k, j] * x[j]
-        x[k] = s / A[k, k]
-
-
-@njit(cache=True, fastmath=True)
+@njit(cache=True, inline="always")
 def _point_force(q_s, ux, uy, uz, speed, cl, cd):  # pragma: no cover - compiled
     """Lift and drag of one part, in body axes: drag along −V̂, lift ⊥ V̂ in the plane of V̂
     and the body z axis (upwards for forward flight)."""
@@ -166,14 +148,15 @@ def _am_row(prm, i, a0, a1, a2, a3, a4, a5):  # pragma: no cover - compiled
     )  # fmt: skip
 
 
-# No fastmath: inlined into the batch kernel a callee's flags are dropped anyway, and the
-# same arithmetic on both paths keeps the equilibrium and the runs consistent.
-@njit(cache=True, error_model="numpy", inline="always")
+# The derivative is compiled once and called by each RK4 stage: inlined four times into the
+# parallel batch kernel it made LLVM take over ten minutes to compile it.
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def derivative(
     state,
     brake_l,
     brake_r,
     wind,
+    wind_grad,
     wind_rate,
     prm,
     canopy_cl,
@@ -185,15 +168,15 @@ def derivative(
     payload_cd,
     rho_table,
     out,
-    M,
     rhs,
 ):  # pragma: no cover
     """State derivative of one trajectory into `out`; returns nothing.
 
     brake_l, brake_r: trailing-edge deflections (rad); wind: air velocity in earth axes
-    (m/s, NED); wind_rate: its time derivative along the trajectory (m/s²); prm: parameter
-    vector; tables: aerodynamic coefficients over α (and symmetric brake); rho_table: ISA
-    density over altitude; M (6 × 6) and rhs (6): scratch space.
+    (m/s, NED); wind_grad: its gradient with altitude, dw/dh (1/s); wind_rate: its rate of
+    change at a fixed point, ∂w/∂t (m/s²) — the rate along the path is ∂w/∂t + dw/dh·ḣ;
+    prm: parameter vector; tables: aerodynamic coefficients over α (and symmetric brake);
+    rho_table: ISA density over altitude; rhs (6): scratch space.
     """
     S, b, c, g = prm[P_S], prm[P_B], prm[P_C], prm[P_G]
     rpx, rpz = prm[P_RPX], prm[P_RPZ]
@@ -251,7 +234,8 @@ def derivative(
     # a lift change about the relative wind x_s): rates are resolved in stability axes
     # (x_s along the relative wind in the plane of symmetry) and the moments rotated back.
     arm = prm[P_ARM]
-    ca, sa = np.cos(alpha_c), np.sin(alpha_c)
+    sxz = np.sqrt(vrx * vrx + vrz * vrz)
+    ca, sa = vrx / sxz, vrz / sxz  # cos α, sin α
     p_s = p * ca + r * sa
     r_s = r * ca - p * sa
     cn_s = arm * (cd_r - cd_l) + prm[P_CNB] * beta_c + prm[P_CNR_F] * cd * r_s * b / (2.0 * sc)
@@ -277,12 +261,15 @@ def derivative(
         ox, oy, oz = _cross(p, q, r, rx, 0.0, rz)
         ux, uy, uz = vrx + ox, vry + oy, vrz + oz
         sp = np.sqrt(ux * ux + uy * uy + uz * uz)
-        al = np.arctan2(uz, ux)
         qs = 0.5 * rho * sp * sp * S
         if k == 0:
+            al = np.arctan2(uz, ux)
             cl_k = _interp1(lines_cl, a0, da, na, al)
             cd_k = _interp1(lines_cd, a0, da, na, al)
+        elif prm[P_PAYLOAD_FIXED] != 0.0:  # coefficients that do not vary need no angle
+            cl_k, cd_k = payload_cl[0], payload_cd[0]
         else:
+            al = np.arctan2(uz, ux)
             cl_k = _interp1(payload_cl, a0, da, na, al)
             cd_k = _interp1(payload_cd, a0, da, na, al)
         gx, gy, gz = _point_force(qs, ux, uy, uz, sp, cl_k, cd_k)
@@ -305,7 +292,7 @@ def derivative(
     my += ty
     mz += tz
 
-    # --- mass matrix about C --------------------------------------------------------------
+    # --- masses about C --------------------------------------------------------------------
     mair = prm[P_MAIR] * scale
     m = mp + mc + mair
     gx_, gz_ = mp * rpx / m, mp * rpz / m  # inertial centre (air and fabric at C)
@@ -313,26 +300,6 @@ def derivative(
     iyy = prm[P_ICY] + prm[P_IAIRY] * scale
     izz = prm[P_ICZ] + prm[P_IAIRZ] * scale
     ixz = prm[P_IXZ]
-    for i in range(6):
-        for j in range(6):
-            M[i, j] = prm[P_AM + 6 * i + j] * scale
-    M[0, 0] += m
-    M[1, 1] += m
-    M[2, 2] += m
-    # −m [r_g]× (upper right) and m [r_g]× (lower left), r_g = (gx_, 0, gz_)
-    M[0, 4] += m * gz_
-    M[1, 3] += -m * gz_
-    M[1, 5] += m * gx_
-    M[2, 4] += -m * gx_
-    M[4, 0] += m * gz_
-    M[3, 1] += -m * gz_
-    M[5, 1] += m * gx_
-    M[4, 2] += -m * gx_
-    M[3, 3] += ixx
-    M[4, 4] += iyy
-    M[5, 5] += izz
-    M[3, 5] += -ixz
-    M[5, 3] += -ixz
 
     # rigid momenta about C: p = m(v + ω×r_g), h = I_C ω + m r_g×v
     ox, oy, oz = _cross(p, q, r, gx_, 0.0, gz_)
@@ -351,10 +318,17 @@ def derivative(
     haz = scale * _am_row(prm, 5, vrx, vry, vrz, p, q, r)
 
     c1 = _cross(p, q, r, px_ + pax, py_ + pay, pz_ + paz)
-    # d(R_bn w)/dt = R_bn ẇ − ω × (R_bn w)
-    wdx = r00 * wind_rate[0] + r01 * wind_rate[1] + r02 * wind_rate[2]
-    wdy = r10 * wind_rate[0] + r11 * wind_rate[1] + r12 * wind_rate[2]
-    wdz = r20 * wind_rate[0] + r21 * wind_rate[1] + r22 * wind_rate[2]
+    # d(R_bn w)/dt = R_bn ẇ − ω × (R_bn w), with ẇ = ∂w/∂t + dw/dh·ḣ along the path
+    out[X] = r00 * u + r10 * v + r20 * w
+    out[Y] = r01 * u + r11 * v + r21 * w
+    out[Z] = r02 * u + r12 * v + r22 * w
+    climb = -out[Z]
+    e0 = wind_rate[0] + wind_grad[0] * climb
+    e1 = wind_rate[1] + wind_grad[1] * climb
+    e2 = wind_rate[2] + wind_grad[2] * climb
+    wdx = r00 * e0 + r01 * e1 + r02 * e2
+    wdy = r10 * e0 + r11 * e1 + r12 * e2
+    wdz = r20 * e0 + r21 * e1 + r22 * e2
     ow = _cross(p, q, r, wbx, wby, wbz)
     c2 = _cross(p, q, r, hx + hax, hy + hay, hz + haz)
     c3 = _cross(u, v, w, px_, py_, pz_)
@@ -372,19 +346,27 @@ def derivative(
     # the air's own acceleration drives the apparent mass: A·[d(R_bn w)/dt; 0]
     a0w, a1w, a2w = wdx - ow[0], wdy - ow[1], wdz - ow[2]
     for i in range(6):
-        rhs[i] += scale * _am_row(prm, i, a0w, a1w, a2w, 0.0, 0.0, 0.0)
-    _solve6(M, rhs)
+        k = P_AM + 6 * i
+        rhs[i] += scale * (prm[k] * a0w + prm[k + 1] * a1w + prm[k + 2] * a2w)
+    # ν̇ = M(s)⁻¹·rhs = B·diag(1/(1 + (s − 1) λ))·Bᵀ·rhs (see P_MINV_B)
+    for i in range(6):
+        acc = 0.0
+        for k in range(6):
+            acc += prm[P_MINV_B + 6 * k + i] * rhs[k]
+        out[U + i] = acc / (1.0 + (scale - 1.0) * prm[P_MINV_L + i])
+    for i in range(6):
+        rhs[i] = out[U + i]
+    for i in range(6):
+        acc = 0.0
+        for k in range(6):
+            acc += prm[P_MINV_B + 6 * i + k] * rhs[k]
+        out[U + i] = acc
 
     # kinematics
-    out[X] = r00 * u + r10 * v + r20 * w
-    out[Y] = r01 * u + r11 * v + r21 * w
-    out[Z] = r02 * u + r12 * v + r22 * w
     tth = sth / cth
     out[PHI] = p + (q * sph + r * cph) * tth
     out[THETA] = q * cph - r * sph
     out[PSI] = (q * sph + r * cph) / cth
-    for i in range(6):
-        out[U + i] = rhs[i]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -409,10 +391,10 @@ def _table_at(times, values, side, t):
     return values[k, side] * (1.0 - f) + values[k + 1, side] * f
 
 
-@njit(cache=True)
-def _wind(t, h, climb, gusts, wind_h, wind_v, out_v, out_rate):  # pragma: no cover - compiled
-    """Air velocity and its rate of change along the path (profile gradient × climb rate,
-    plus the gusts' own rates) at time t, altitude h (m), climb rate (m/s)."""
+@njit(cache=True, inline="always")
+def _wind(t, h, gusts, wind_h, wind_v, out_v, out_grad, out_rate):  # pragma: no cover - compiled
+    """Air velocity (m/s), its gradient with altitude (the profile's, 1/s) and its rate at a
+    fixed point (the gusts', m/s²) at time t (s) and altitude h (m)."""
     n = wind_h.size
     if h <= wind_h[0]:
         k, f, grad = 0, 0.0, 0.0
@@ -426,7 +408,8 @@ def _wind(t, h, climb, gusts, wind_h, wind_v, out_v, out_rate):  # pragma: no co
         grad = 1.0 / (wind_h[k + 1] - wind_h[k])
     for i in range(3):
         out_v[i] = wind_v[k, i] * (1.0 - f) + wind_v[k + 1, i] * f
-        out_rate[i] = (wind_v[k + 1, i] - wind_v[k, i]) * grad * climb
+        out_grad[i] = (wind_v[k + 1, i] - wind_v[k, i]) * grad
+        out_rate[i] = 0.0
     for g in range(gusts.shape[0]):
         kind, t0, dur, rise = gusts[g, 0], gusts[g, 1], gusts[g, 2], gusts[g, 3]
         s = t - t0
@@ -446,13 +429,6 @@ def _wind(t, h, climb, gusts, wind_h, wind_v, out_v, out_rate):  # pragma: no co
         for i in range(3):
             out_v[i] += amp * gusts[g, 4 + i]
             out_rate[i] += rate * gusts[g, 4 + i]
-
-
-@njit(cache=True)
-def _climb_rate(x):  # pragma: no cover - compiled
-    cph, sph = np.cos(x[PHI]), np.sin(x[PHI])
-    cth, sth = np.cos(x[THETA]), np.sin(x[THETA])
-    return sth * x[U] - sph * cth * x[U + 1] - cph * cth * x[U + 2]
 
 
 @njit(cache=True)
@@ -487,29 +463,29 @@ def _step_one(
     k4,
     tmp,
     wv,
+    wg,
     wr,
-    M,
     rhs,
 ):  # pragma: no cover - compiled
-    for stage in range(4):
-        if stage == 0:
-            ts = t
-            for i in range(N_STATE):
-                tmp[i] = x[i]
-        elif stage < 3:
-            ts = t + 0.5 * dt
-            kp = k1 if stage == 1 else k2
-            for i in range(N_STATE):
-                tmp[i] = x[i] + 0.5 * dt * kp[i]
-        else:
-            ts = t + dt
-            for i in range(N_STATE):
-                tmp[i] = x[i] + dt * k3[i]
-        bl = _table_at(ctrl_t, ctrl_v, 0, ts)
-        br = _table_at(ctrl_t, ctrl_v, 1, ts)
-        _wind(ts, -tmp[Z], _climb_rate(tmp), gusts, wind_h, wind_v, wv, wr)
-        kk = k1 if stage == 0 else (k2 if stage == 1 else (k3 if stage == 2 else k4))
-        derivative(tmp, bl, br, wv, wr, prm, t1, t2, t3, t4, t5, t6, t7, rho, kk, M, rhs)
+    # the four stages written out: the middle two share their time, so their brakes
+    h2 = 0.5 * dt
+    bl, br = _table_at(ctrl_t, ctrl_v, 0, t), _table_at(ctrl_t, ctrl_v, 1, t)
+    _wind(t, -x[Z], gusts, wind_h, wind_v, wv, wg, wr)
+    derivative(x, bl, br, wv, wg, wr, prm, t1, t2, t3, t4, t5, t6, t7, rho, k1, rhs)
+    for i in range(N_STATE):
+        tmp[i] = x[i] + h2 * k1[i]
+    bl, br = _table_at(ctrl_t, ctrl_v, 0, t + h2), _table_at(ctrl_t, ctrl_v, 1, t + h2)
+    _wind(t + h2, -tmp[Z], gusts, wind_h, wind_v, wv, wg, wr)
+    derivative(tmp, bl, br, wv, wg, wr, prm, t1, t2, t3, t4, t5, t6, t7, rho, k2, rhs)
+    for i in range(N_STATE):
+        tmp[i] = x[i] + h2 * k2[i]
+    _wind(t + h2, -tmp[Z], gusts, wind_h, wind_v, wv, wg, wr)
+    derivative(tmp, bl, br, wv, wg, wr, prm, t1, t2, t3, t4, t5, t6, t7, rho, k3, rhs)
+    for i in range(N_STATE):
+        tmp[i] = x[i] + dt * k3[i]
+    bl, br = _table_at(ctrl_t, ctrl_v, 0, t + dt), _table_at(ctrl_t, ctrl_v, 1, t + dt)
+    _wind(t + dt, -tmp[Z], gusts, wind_h, wind_v, wv, wg, wr)
+    derivative(tmp, bl, br, wv, wg, wr, prm, t1, t2, t3, t4, t5, t6, t7, rho, k4, rhs)
     for i in range(N_STATE):
         x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
@@ -550,11 +526,14 @@ def _advance(
     k4 = np.empty(N_STATE)
     tmp = np.empty(N_STATE)
     wv = np.empty(3)
+    wg = np.empty(3)
     wr = np.empty(3)
-    M = np.empty((6, 6))
     rhs = np.empty(6)
     for i in range(N_STATE):
         rec[j, 0, i] = x[i]
+    # views taken once: a view made in the loop costs two atomic reference counts a step
+    ct, cv, gj = ctrl_t[j], ctrl_v[j], gusts[j]
+    reach = np.sqrt(prm[P_RPX] ** 2 + prm[P_RPZ] ** 2)  # no part lies lower below C
     r_slot = 0
     for s in range(nsteps):
         t = t0 + s * dt
@@ -562,9 +541,9 @@ def _advance(
             x,
             t,
             dt,
-            ctrl_t[j],
-            ctrl_v[j],
-            gusts[j],
+            ct,
+            cv,
+            gj,
             wind_h,
             wind_v,
             prm,
@@ -582,8 +561,8 @@ def _advance(
             k4,
             tmp,
             wv,
+            wg,
             wr,
-            M,
             rhs,
         )
         bad = False
@@ -595,7 +574,9 @@ def _advance(
             code = NOT_FINITE
         elif abs(x[THETA]) > 1.396 or abs(x[PHI]) > 1.396:
             code = TUMBLING
-        elif _payload_altitude(x, prm[P_RPX], prm[P_RPZ]) < prm[P_GROUND]:
+        elif -x[Z] - reach < prm[P_GROUND] and (
+            _payload_altitude(x, prm[P_RPX], prm[P_RPZ]) < prm[P_GROUND]
+        ):
             code = GROUND
         if (s + 1) % every == 0 or code != RUNNING:
             r_slot = (s + 1 + every - 1) // every
@@ -610,7 +591,7 @@ def _advance(
         states[j, i] = x[i]
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, parallel=True, error_model="numpy", fastmath=FAST)
 def run_batch(
     states,
     t0,

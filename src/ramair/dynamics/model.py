@@ -42,10 +42,13 @@ from ramair.dynamics.eom import (
     P_IXZ,
     P_MAIR,
     P_MC,
+    P_MINV_B,
+    P_MINV_L,
     P_MP,
     P_NALPHA,
     P_NBRAKE,
     P_NH,
+    P_PAYLOAD_FIXED,
     P_RHO_REF,
     P_RPX,
     P_RPZ,
@@ -53,7 +56,7 @@ from ramair.dynamics.eom import (
     derivative,
 )
 from ramair.environment import Environment
-from ramair.errors import InputError
+from ramair.errors import AnalysisError, InputError
 from ramair.system import G0, System
 
 #: Tabulation of the AeroModel: α from −30° to 90° by 0.05°, brakes by 0.25°.
@@ -158,6 +161,18 @@ class DynamicsModel:
     #: reference density (`added` holds Lissaman & Brown's terms and the enclosed air).
     apparent_matrix: np.ndarray | None = field(default=None, repr=False)
 
+    def __post_init__(self) -> None:
+        # Derived parameters follow what they are made of, also when a copy of the model is
+        # given changed parameters or tables (dataclasses.replace): the mass matrix's
+        # closed-form inverse, and whether the payload's coefficients vary with its angle.
+        prm = np.array(self.params, dtype=float)
+        fixed = np.ptp(self.payload_cl) == 0.0 and np.ptp(self.payload_cd) == 0.0
+        prm[P_PAYLOAD_FIXED] = float(fixed)
+        B, lam = mass_matrix_inverse(prm)
+        prm[P_MINV_B : P_MINV_B + 36] = B.ravel()
+        prm[P_MINV_L : P_MINV_L + 6] = lam
+        object.__setattr__(self, "params", prm)
+
     @classmethod
     def from_system(
         cls,
@@ -228,6 +243,8 @@ class DynamicsModel:
         prm[P_H0], prm[P_DH], prm[P_NH] = h0, dh, nh
         rho_table = np.asarray(env.density(h0 + dh * np.arange(nh)), dtype=float)
         prm[P_GROUND] = env.ground
+        payload_cl = np.broadcast_to(flat.payload.CL, alpha.shape)
+        payload_cd = np.broadcast_to(flat.payload.CD, alpha.shape)
         return cls(
             system=system,
             params=prm,
@@ -236,8 +253,8 @@ class DynamicsModel:
             canopy_cm=np.ascontiguousarray(grid.canopy.Cm, dtype=float),
             lines_cl=np.ascontiguousarray(flat.lines.CL, dtype=float),
             lines_cd=np.ascontiguousarray(flat.lines.CD, dtype=float),
-            payload_cl=np.ascontiguousarray(np.broadcast_to(flat.payload.CL, alpha.shape), float),
-            payload_cd=np.ascontiguousarray(np.broadcast_to(flat.payload.CD, alpha.shape), float),
+            payload_cl=np.ascontiguousarray(payload_cl, float),
+            payload_cd=np.ascontiguousarray(payload_cd, float),
             rho_table=rho_table,
             aero=aero,
             added=added,
@@ -273,19 +290,73 @@ class DynamicsModel:
         brake_right: float = 0.0,
         wind: np.ndarray | None = None,
         wind_rate: np.ndarray | None = None,
+        wind_gradient: np.ndarray | None = None,
     ) -> np.ndarray:
-        """The state derivative of one state (for linearisation and tests)."""
+        """The state derivative of one state (for linearisation and tests). wind: air
+        velocity (m/s, NED); wind_rate: its rate at a fixed point (m/s²); wind_gradient:
+        its gradient with altitude (1/s)."""
         out = np.empty(N_STATE)
+
+        def vec(a):
+            return np.zeros(3) if a is None else np.asarray(a, dtype=float)
+
         derivative(
             np.asarray(state, dtype=float),
             float(brake_left),
             float(brake_right),
-            np.zeros(3) if wind is None else np.asarray(wind, dtype=float),
-            np.zeros(3) if wind_rate is None else np.asarray(wind_rate, dtype=float),
+            vec(wind),
+            vec(wind_gradient),
+            vec(wind_rate),
             self.params,
             *self.tables,
             out,
-            np.empty((6, 6)),
             np.empty(6),
         )
         return out
+
+
+def mass_matrix(prm: np.ndarray, scale: float) -> np.ndarray:
+    """The 6 × 6 mass matrix about the canopy quarter chord C (kg, kg·m, kg·m²) at density
+    ratio `scale` = ρ/ρ_ref: the rigid payload and fabric, the enclosed air and the apparent
+    masses, the last two in proportion to density (docs/dynamics.md)."""
+    mp, rpx, rpz = prm[P_MP], prm[P_RPX], prm[P_RPZ]
+    m = mp + prm[P_MC] + prm[P_MAIR] * scale
+    M = prm[P_AM : P_AM + 36].reshape(6, 6) * scale
+    M[[0, 1, 2], [0, 1, 2]] += m
+    # −m [r_g]× and m [r_g]×, with m r_g = m_p r_P (the air and fabric sit at C)
+    M[0, 4] += mp * rpz
+    M[4, 0] += mp * rpz
+    M[1, 3] -= mp * rpz
+    M[3, 1] -= mp * rpz
+    M[1, 5] += mp * rpx
+    M[5, 1] += mp * rpx
+    M[2, 4] -= mp * rpx
+    M[4, 2] -= mp * rpx
+    M[3, 3] += prm[P_ICX] + prm[P_IAIRX] * scale
+    M[4, 4] += prm[P_ICY] + prm[P_IAIRY] * scale
+    M[5, 5] += prm[P_ICZ] + prm[P_IAIRZ] * scale
+    M[3, 5] -= prm[P_IXZ]
+    M[5, 3] -= prm[P_IXZ]
+    return M
+
+
+def mass_matrix_inverse(prm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """B and λ with M(s)⁻¹ = B·diag(1/(1 + (s − 1) λ))·Bᵀ for every density ratio s.
+
+    M(s) = M(1) + (s − 1)·M_ρ is affine in s. With M(1) = L Lᵀ (Cholesky) and the
+    eigen-decomposition L⁻¹ M_ρ L⁻ᵀ = Q Λ Qᵀ, M(s) = L Q (I + (s − 1) Λ) Qᵀ Lᵀ, so
+    B = L⁻ᵀ Q: the compiled derivative inverts the mass matrix with two products instead of
+    solving a 6 × 6 system at every call. M(1) must be symmetric positive definite."""
+    m1 = mass_matrix(prm, 1.0)
+    m_rho = mass_matrix(prm, 2.0) - m1
+    if not np.allclose(m1, m1.T, rtol=0.0, atol=1e-9 * np.abs(m1).max()):
+        raise AnalysisError("the mass matrix is not symmetric: the apparent masses must be")
+    try:
+        L = np.linalg.cholesky(m1)
+    except np.linalg.LinAlgError:
+        raise AnalysisError(
+            "the mass matrix is not positive definite: check the masses and the apparent masses"
+        ) from None
+    Linv = np.linalg.inv(L)
+    lam, Q = np.linalg.eigh(Linv @ m_rho @ Linv.T)
+    return Linv.T @ Q, lam
