@@ -124,7 +124,7 @@ def _cross(a0, a1, a2, b0, b1, b2):
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=True)
 def _point_force(q_s, ux, uy, uz, speed, cl, cd):  # pragma: no cover - compiled
     """Lift and drag of one part, in body axes: drag along −V̂, lift ⊥ V̂ in the plane of V̂
     and the body z axis (upwards for forward flight)."""
@@ -148,9 +148,9 @@ def _am_row(prm, i, a0, a1, a2, a3, a4, a5):  # pragma: no cover - compiled
     )  # fmt: skip
 
 
-# The derivative is compiled once and called by each RK4 stage: inlined four times into the
-# parallel batch kernel it made LLVM take over ten minutes to compile it.
-@njit(cache=True, error_model="numpy", fastmath=FAST)
+# The derivative and the batch kernel it is inlined into carry the same flags (a callee's
+# flags are dropped on inlining), so the equilibrium and the runs do the same arithmetic.
+@njit(cache=True, error_model="numpy", inline="always", fastmath=FAST)
 def derivative(
     state,
     brake_l,
@@ -457,37 +457,36 @@ def _step_one(
     t6,
     t7,
     rho,
-    k1,
-    k2,
-    k3,
-    k4,
+    kd,
+    ksum,
     tmp,
     wv,
     wg,
     wr,
     rhs,
 ):  # pragma: no cover - compiled
-    # the four stages written out: the middle two share their time, so their brakes
+    # One derivative in the loop, inlined once (four inlined copies took LLVM minutes to
+    # compile); its output kd is summed into ksum with RK4's weights as it comes, so no
+    # stage array is chosen per stage. The middle two stages share their time and brakes.
     h2 = 0.5 * dt
-    bl, br = _table_at(ctrl_t, ctrl_v, 0, t), _table_at(ctrl_t, ctrl_v, 1, t)
-    _wind(t, -x[Z], gusts, wind_h, wind_v, wv, wg, wr)
-    derivative(x, bl, br, wv, wg, wr, prm, t1, t2, t3, t4, t5, t6, t7, rho, k1, rhs)
     for i in range(N_STATE):
-        tmp[i] = x[i] + h2 * k1[i]
-    bl, br = _table_at(ctrl_t, ctrl_v, 0, t + h2), _table_at(ctrl_t, ctrl_v, 1, t + h2)
-    _wind(t + h2, -tmp[Z], gusts, wind_h, wind_v, wv, wg, wr)
-    derivative(tmp, bl, br, wv, wg, wr, prm, t1, t2, t3, t4, t5, t6, t7, rho, k2, rhs)
+        tmp[i] = x[i]
+        ksum[i] = 0.0
+    bl, br = 0.0, 0.0
+    for stage in range(4):
+        ts = t if stage == 0 else (t + dt if stage == 3 else t + h2)
+        if stage != 2:
+            bl = _table_at(ctrl_t, ctrl_v, 0, ts)
+            br = _table_at(ctrl_t, ctrl_v, 1, ts)
+        _wind(ts, -tmp[Z], gusts, wind_h, wind_v, wv, wg, wr)
+        derivative(tmp, bl, br, wv, wg, wr, prm, t1, t2, t3, t4, t5, t6, t7, rho, kd, rhs)
+        weight = 1.0 if stage == 0 or stage == 3 else 2.0
+        reach = dt if stage == 2 else h2
+        for i in range(N_STATE):
+            ksum[i] += weight * kd[i]
+            tmp[i] = x[i] + reach * kd[i]
     for i in range(N_STATE):
-        tmp[i] = x[i] + h2 * k2[i]
-    _wind(t + h2, -tmp[Z], gusts, wind_h, wind_v, wv, wg, wr)
-    derivative(tmp, bl, br, wv, wg, wr, prm, t1, t2, t3, t4, t5, t6, t7, rho, k3, rhs)
-    for i in range(N_STATE):
-        tmp[i] = x[i] + dt * k3[i]
-    bl, br = _table_at(ctrl_t, ctrl_v, 0, t + dt), _table_at(ctrl_t, ctrl_v, 1, t + dt)
-    _wind(t + dt, -tmp[Z], gusts, wind_h, wind_v, wv, wg, wr)
-    derivative(tmp, bl, br, wv, wg, wr, prm, t1, t2, t3, t4, t5, t6, t7, rho, k4, rhs)
-    for i in range(N_STATE):
-        x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        x[i] += dt / 6.0 * ksum[i]
 
 
 @njit(cache=True, inline="always")
@@ -520,10 +519,8 @@ def _advance(
     if status[j] != RUNNING:
         return
     x = states[j].copy()
-    k1 = np.empty(N_STATE)
-    k2 = np.empty(N_STATE)
-    k3 = np.empty(N_STATE)
-    k4 = np.empty(N_STATE)
+    kd = np.empty(N_STATE)
+    ksum = np.empty(N_STATE)
     tmp = np.empty(N_STATE)
     wv = np.empty(3)
     wg = np.empty(3)
@@ -555,10 +552,8 @@ def _advance(
             t6,
             t7,
             rho,
-            k1,
-            k2,
-            k3,
-            k4,
+            kd,
+            ksum,
             tmp,
             wv,
             wg,
