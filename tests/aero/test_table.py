@@ -104,6 +104,21 @@ def test_the_aero_model_is_built_once_and_again_when_its_table_changes(tmp_path,
     assert c1.canopy.CD == pytest.approx(2.0 * c0.canopy.CD, rel=1e-9)
 
 
+def test_a_cached_table_cannot_be_changed_by_a_caller(tmp_path, standard):
+    """The table behind system_aero's cache is shared by every analysis: its arrays are
+    read-only copies of what it was made from."""
+    path = tmp_path / "wing.csv"
+    tabulate(standard, path)
+    table = CanopyTable.read_csv(path)
+    for name in ("alpha", "brake", "CL", "CD", "Cm"):
+        with pytest.raises(ValueError, match="read-only"):
+            getattr(table, name)[0] = 0.0
+    cd = table.CD.copy()
+    made = CanopyTable(table.alpha, table.brake, table.CL, cd, table.Cm)
+    cd[0, 0] = 5.0  # the caller's own array stays the caller's
+    assert made.CD[0, 0] == table.CD[0, 0]
+
+
 def test_the_analyses_take_an_aero_model(standard):
     """trim, brake_sweep, steady_turn and the dynamics fly the AeroModel they are given: the
     system's own by default; another rigging's model gives that rigging's trim."""

@@ -44,6 +44,14 @@ class CanopyTable:
     Cm: np.ndarray
     source: str = ""
 
+    def __post_init__(self) -> None:
+        # One table serves every analysis of a system through the system_aero cache: its
+        # arrays are read-only copies, so no caller can change what the others read.
+        for name in ("alpha", "brake", "CL", "CD", "Cm"):
+            values = np.array(getattr(self, name), dtype=float)
+            values.setflags(write=False)
+            object.__setattr__(self, name, values)
+
     @classmethod
     def read_csv(cls, path: str | Path) -> CanopyTable:
         """Read a table; every (α, brake) pair of a rectangular grid must be present once."""
