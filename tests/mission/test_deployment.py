@@ -275,3 +275,29 @@ def test_a_free_fall_too_fast_for_the_opening_model_says_what_to_do(system):
     spec = DeploymentInputs(speed=60.0, heading=0.0, opening_altitude=1000.0, fall_drag_area=0.3)
     with pytest.raises(AnalysisError, match=r"reaches \d+ m/s .* open higher, or give a larger"):
         deployment_phase(system, Environment(), 14000.0, spec)
+
+
+def test_settling_flown_in_pieces_ends_where_one_long_run_does(system, monkeypatch):
+    """The settling stops once the glide has held the band for SETTLED_HOLD s; flown in
+    pieces from each piece's last state it repeats one long run's steps, so the end of
+    the settling is the same to the last bit as flying all of SETTLING_LIMIT at once."""
+    env = Environment(wind=WindProfile(np.array([0.0, 9000.0]), np.array([[5, 2, 0], [30, -8, 0]])))
+    args = (system, env, 6000.0, 50.0, math.radians(60.0), math.radians(30.0))
+    import ramair.dynamics.integrate as integrate
+
+    flown, simulate = [], integrate.simulate
+
+    def counting(model, x, duration, **kw):
+        flown.append(duration)
+        return simulate(model, x, duration, **kw)
+
+    monkeypatch.setattr(integrate, "simulate", counting)
+    early = dep.settling(*args)
+    # settled at 25.8 s, held for SETTLED_HOLD: three pieces of 30 s instead of 240 s
+    assert sum(flown) == pytest.approx(90.0) and early.time == pytest.approx(25.8)
+    monkeypatch.setattr(dep, "SETTLING_CHUNK", dep.SETTLING_LIMIT)
+    monkeypatch.setattr(dep, "SETTLED_HOLD", math.inf)
+    long = dep.settling(*args)
+    assert early.time == long.time and early.altitude == long.altitude
+    np.testing.assert_array_equal(early.drift, long.drift)
+    np.testing.assert_array_equal(early.glide, long.glide)

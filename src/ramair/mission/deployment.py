@@ -41,6 +41,10 @@ SETTLED_SPEED = 0.02  # fraction of the trimmed speed at that height
 SETTLED_PATH = math.radians(1.0)
 #: The longest settling flown, s; a canopy not settled by then is reported as not settling.
 SETTLING_LIMIT = 240.0
+#: The settling is flown in pieces of this length (s) and stops once the glide has stayed
+#: in the band for SETTLED_HOLD s: a settled canopy is not flown on to SETTLING_LIMIT.
+SETTLING_CHUNK = 30.0
+SETTLED_HOLD = 60.0
 #: The 6-DOF step (s) for the settling; halving it changes h_d by < 0.5 % (tested).
 SETTLING_DT = 0.02
 #: Below this airspeed a static-line deployment has no snatch speed to speak of: give an
@@ -307,6 +311,20 @@ class Settling:
     steepened: bool = False  # the opening's path was steeper than MAX_START_PATH
 
 
+def _unsettled(states: np.ndarray, wind: np.ndarray, trim, env: Environment) -> np.ndarray:
+    """Records whose air-relative speed or path angle lies outside the band of the trimmed
+    glide at their height (SETTLED_SPEED, SETTLED_PATH)."""
+    from ramair.dynamics.eom import Z
+    from ramair.dynamics.history import canopy_velocity_ned
+
+    air = canopy_velocity_ned(states) - wind
+    v = np.linalg.norm(air, axis=1)
+    gamma = np.arctan2(air[:, 2], np.hypot(air[:, 0], air[:, 1]))
+    density = np.asarray(env.density(-states[:, Z]), dtype=float)
+    v_trim = trim.V * np.sqrt(trim.density / density)
+    return (np.abs(v / v_trim - 1.0) > SETTLED_SPEED) | (np.abs(gamma - trim.gamma) > SETTLED_PATH)
+
+
 def settling(
     system: System,
     env: Environment,
@@ -319,9 +337,8 @@ def settling(
     """The 6-DOF from full open at `altitude` (m MSL), air-relative `speed` (m/s) on a path
     `angle` (rad) below the horizontal towards `heading` (rad), wings level at the trimmed
     incidence, until the glide is steady (SETTLED_SPEED, SETTLED_PATH)."""
-    from ramair.dynamics.eom import PSI, THETA, U, X, Y, Z
+    from ramair.dynamics.eom import PSI, RUNNING, THETA, U, X, Y, Z
     from ramair.dynamics.equilibrium import trimmed_state
-    from ramair.dynamics.history import canopy_velocity_ned
     from ramair.dynamics.integrate import simulate
     from ramair.dynamics.model import DynamicsModel
     from ramair.frames import body_to_ned
@@ -343,27 +360,25 @@ def settling(
     w0 = env.wind_at(np.array([altitude]))[0]
     x[U : U + 3] = body_to_ned(0.0, pitch, heading).T @ (air_ned + w0)
     heights = np.linspace(env.ground - 10.0, altitude + 10.0, 400)
+    air_profile = tabulated(env.wind, heights)
     every = max(1, round(0.1 / dt))
-    history = simulate(
-        model,
-        x,
-        SETTLING_LIMIT,
-        dt=dt,
-        record_every=every,
-        wind=tabulated(env.wind, heights),
-    )
-    valid = history.valid[0]
-    states, t, wind = history.states[0][valid], history.t[valid], history.wind[0][valid]
-    v_ned = canopy_velocity_ned(states)
-    air = v_ned - wind
+    steps = round(SETTLING_CHUNK / dt / every) * every  # whole records a piece
+    # Nothing here depends on time (no controls, no gusts, a wind of height alone), so
+    # flying on from a piece's last state repeats the steps of one long run exactly.
+    pieces, flown = [], 0.0
+    while True:
+        history = simulate(model, x, steps * dt, dt=dt, record_every=every, wind=air_profile)
+        valid = history.valid[0]
+        piece = (history.states[0][valid], history.t[valid] + flown, history.wind[0][valid])
+        pieces.append(piece if not pieces else tuple(a[1:] for a in piece))
+        x, flown = piece[0][-1], float(piece[1][-1])
+        states, t, wind = (np.concatenate(parts) for parts in zip(*pieces, strict=True))
+        unsettled = _unsettled(states, wind, trim, env)
+        last = np.flatnonzero(unsettled)
+        held = t[-1] - (t[last[-1]] if last.size else t[0])
+        if history.status[0] != RUNNING or flown >= SETTLING_LIMIT - 1e-9 or held >= SETTLED_HOLD:
+            break
     h = -states[:, Z]
-    v = np.linalg.norm(air, axis=1)
-    gamma = np.arctan2(air[:, 2], np.hypot(air[:, 0], air[:, 1]))
-    v_trim = trim.V * np.sqrt(trim.density / np.asarray(env.density(h), dtype=float))
-    unsettled = (np.abs(v / v_trim - 1.0) > SETTLED_SPEED) | (
-        np.abs(gamma - trim.gamma) > SETTLED_PATH
-    )
-    last = np.flatnonzero(unsettled)
     if last.size and last[-1] == t.size - 1:
         why = history.reason()
         raise AnalysisError(
