@@ -345,7 +345,7 @@ def derivative(
     rhs[5] = mz - c2[2] - c3[2]
     # the air's own acceleration drives the apparent mass: A·[d(R_bn w)/dt; 0]
     a0w, a1w, a2w = wdx - ow[0], wdy - ow[1], wdz - ow[2]
-    for i in range(6):
+    for i in range(6):  # _am_row's first three columns: without "nnan" 0·x is not dropped
         k = P_AM + 6 * i
         rhs[i] += scale * (prm[k] * a0w + prm[k + 1] * a1w + prm[k + 2] * a2w)
     # ν̇ = M(s)⁻¹·rhs = B·diag(1/(1 + (s − 1) λ))·Bᵀ·rhs (see P_MINV_B)

@@ -243,8 +243,6 @@ class DynamicsModel:
         prm[P_H0], prm[P_DH], prm[P_NH] = h0, dh, nh
         rho_table = np.asarray(env.density(h0 + dh * np.arange(nh)), dtype=float)
         prm[P_GROUND] = env.ground
-        payload_cl = np.broadcast_to(flat.payload.CL, alpha.shape)
-        payload_cd = np.broadcast_to(flat.payload.CD, alpha.shape)
         return cls(
             system=system,
             params=prm,
@@ -253,8 +251,8 @@ class DynamicsModel:
             canopy_cm=np.ascontiguousarray(grid.canopy.Cm, dtype=float),
             lines_cl=np.ascontiguousarray(flat.lines.CL, dtype=float),
             lines_cd=np.ascontiguousarray(flat.lines.CD, dtype=float),
-            payload_cl=np.ascontiguousarray(payload_cl, float),
-            payload_cd=np.ascontiguousarray(payload_cd, float),
+            payload_cl=np.ascontiguousarray(np.broadcast_to(flat.payload.CL, alpha.shape), float),
+            payload_cd=np.ascontiguousarray(np.broadcast_to(flat.payload.CD, alpha.shape), float),
             rho_table=rho_table,
             aero=aero,
             added=added,

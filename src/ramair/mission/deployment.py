@@ -365,19 +365,26 @@ def settling(
     steps = round(SETTLING_CHUNK / dt / every) * every  # whole records a piece
     # Nothing here depends on time (no controls, no gusts, a wind of height alone), so
     # flying on from a piece's last state repeats the steps of one long run exactly.
-    pieces, flown = [], 0.0
+    pieces, flown, last_out = [], 0.0, 0.0  # last_out: time of the last record outside
     while True:
         history = simulate(model, x, steps * dt, dt=dt, record_every=every, wind=air_profile)
         valid = history.valid[0]
         piece = (history.states[0][valid], history.t[valid] + flown, history.wind[0][valid])
-        pieces.append(piece if not pieces else tuple(a[1:] for a in piece))
+        if pieces:  # a piece's first record is the last one of the piece before
+            piece = tuple(a[1:] for a in piece)
+        out = _unsettled(piece[0], piece[2], trim, env)
+        pieces.append((*piece, out))
+        if out.any():
+            last_out = float(piece[1][np.flatnonzero(out)[-1]])
         x, flown = piece[0][-1], float(piece[1][-1])
-        states, t, wind = (np.concatenate(parts) for parts in zip(*pieces, strict=True))
-        unsettled = _unsettled(states, wind, trim, env)
-        last = np.flatnonzero(unsettled)
-        held = t[-1] - (t[last[-1]] if last.size else t[0])
-        if history.status[0] != RUNNING or flown >= SETTLING_LIMIT - 1e-9 or held >= SETTLED_HOLD:
+        if (
+            history.status[0] != RUNNING
+            or flown >= SETTLING_LIMIT - 1e-9
+            or flown - last_out >= SETTLED_HOLD
+        ):
             break
+    states, t, wind, unsettled = (np.concatenate(parts) for parts in zip(*pieces, strict=True))
+    last = np.flatnonzero(unsettled)
     h = -states[:, Z]
     if last.size and last[-1] == t.size - 1:
         why = history.reason()
