@@ -16,7 +16,7 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 
 PROBE = """
 import numpy as np
-from ramair.dynamics.eom import _wind
+from ramair.dynamics.stepping import _wind
 gust = np.array([[1.0, 0.0, 10.0, 0.0, 4.0, 0.0, 0.0]])  # kind 1, 10 s, 4 m/s north
 v, g, r = np.zeros(3), np.zeros(3), np.zeros(3)
 _wind(2.5, 100.0, gust, np.array([0.0, 1.0]), np.zeros((2, 3)), v, g, r)
@@ -37,8 +37,8 @@ def _probe(root: Path) -> float:
 
 
 def test_editing_a_module_recompiles_the_kernels_of_another(tmp_path):
-    """The dynamics' compiled wind (eom.py) bakes in the gust kinds of wind.py. Edit only
-    wind.py — swap the kinds — and the cached kernel of eom.py must not be reused."""
+    """The dynamics' compiled wind (stepping.py) bakes in the gust kinds of wind.py. Edit
+    only wind.py — swap the kinds — and the cached kernel of stepping.py must not be reused."""
     shutil.copytree(SRC / "ramair", tmp_path / "ramair", ignore=shutil.ignore_patterns("*.nb?"))
     before = _probe(tmp_path)  # compiles and caches eom's kernels
     again = _probe(tmp_path)  # from the cache
@@ -51,7 +51,7 @@ def test_editing_a_module_recompiles_the_kernels_of_another(tmp_path):
             "GUST_STEP, GUST_ONE_MINUS_COSINE = 0, 1", "GUST_STEP, GUST_ONE_MINUS_COSINE = 1, 0"
         )
     )
-    assert list((tmp_path / "ramair" / "dynamics" / "__pycache__").glob("eom.*.nbi"))
+    assert list((tmp_path / "ramair" / "dynamics" / "__pycache__").glob("stepping.*.nbi"))
     after = _probe(tmp_path)  # kind 1 is now a step: the full 4 m/s
     assert after == pytest.approx(4.0)
 

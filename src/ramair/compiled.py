@@ -22,6 +22,9 @@ from pathlib import Path
 SOURCES = (
     "ramair.aero.section",
     "ramair.dynamics.eom",
+    "ramair.dynamics.layout",
+    "ramair.dynamics.stepping",
+    "ramair.dynamics.two_body",
     "ramair.inflation.kernel",
     "ramair.wind",
 )

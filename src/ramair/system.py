@@ -27,6 +27,9 @@ MIN_AREA, MAX_AREA = 0.1, 10_000.0
 ASPECT_RATIOS = (0.5, 8.0)
 MAX_MASS = 100_000.0
 MAX_RIGGING_DEG = 45.0
+#: The density of a payload whose size is not given, kg/m³: an airdrop container of
+#: 1000 kg is about 1.2 × 1.2 × 1.5 m (460 kg/m³).
+PAYLOAD_DENSITY = 500.0
 
 
 def _spec(kind: str, toml: str | None = None, default: Any = MISSING, **extra: Any) -> Any:
@@ -385,6 +388,39 @@ class Rigging(_Validated):
 
 
 @dataclass(frozen=True)
+class Joint(_Validated):
+    """The 9-DOF's riser confluence joint between canopy and payload (docs/dynamics.md).
+
+    payload_size: side of the cube whose inertia the payload takes, m (default: a cube of
+    PAYLOAD_DENSITY); riser_length: confluence point J to the top of the payload, m;
+    riser_spread: the risers' spacing at the payload, m (default: its size); stiffnesses
+    (N·m/rad) and dampings (N·m·s/rad) about the relative roll, pitch and yaw; each left out
+    takes its default of `ramair.dynamics.model.joint_defaults`.
+    """
+
+    SECTION = "joint"
+    payload_size: float | None = _spec("number", default=None)
+    riser_length: float = _spec("number", default=0.5)
+    riser_spread: float | None = _spec("number", default=None)
+    roll_stiffness: float | None = _spec("number", default=None)
+    pitch_stiffness: float | None = _spec("number", default=None)
+    yaw_stiffness: float | None = _spec("number", default=None)
+    roll_damping: float | None = _spec("number", default=None)
+    pitch_damping: float | None = _spec("number", default=None)
+    yaw_damping: float | None = _spec("number", default=None)
+
+    STIFFNESSES = ("roll_stiffness", "pitch_stiffness", "yaw_stiffness")
+    DAMPINGS = ("roll_damping", "pitch_damping", "yaw_damping")
+
+    def __post_init__(self) -> None:
+        self._positive("payload_size", "riser_length", "riser_spread")
+        self._at_most(20.0, "payload_size", "riser_length", "riser_spread", unit=" m")
+        self._non_negative(*self.STIFFNESSES, *self.DAMPINGS)
+        self._at_most(1e9, *self.STIFFNESSES, unit=" N·m/rad")
+        self._at_most(1e9, *self.DAMPINGS, unit=" N·m·s/rad")
+
+
+@dataclass(frozen=True)
 class System(_Validated):
     """A complete ram-air parachute system."""
 
@@ -393,6 +429,7 @@ class System(_Validated):
     payload: Payload = _spec("table", cls=Payload)
     rigging: Rigging = _spec("table", default=Rigging(), cls=Rigging)
     brakes: Brakes = _spec("table", default=Brakes(), cls=Brakes)
+    joint: Joint = _spec("table", default=Joint(), cls=Joint)
     name: str = _spec("str", default="")
 
     def __post_init__(self) -> None:
@@ -405,6 +442,20 @@ class System(_Validated):
                     f"must be > span/(2π) = {self.canopy.span / (2 * math.pi):.2f} m "
                     "(arc of the canopy under 180°)",
                 )
+
+    @property
+    def payload_size(self) -> float:
+        """Side of the payload's cube (its inertia's), m: joint.payload_size, or a cube of
+        PAYLOAD_DENSITY."""
+        if self.joint.payload_size is not None:
+            return self.joint.payload_size
+        return (self.payload.mass / PAYLOAD_DENSITY) ** (1.0 / 3.0)
+
+    @property
+    def confluence_height(self) -> float:
+        """Distance of the riser confluence point above the payload's centre, m: half the
+        payload's size and the riser length."""
+        return 0.5 * self.payload_size + self.joint.riser_length
 
     def warnings(self) -> list[str]:
         """Values inside the validated envelope but outside what the methods were checked

@@ -64,13 +64,13 @@ def test_the_lissaman_brown_option_reproduces_the_earlier_flare():
 
 
 def test_the_model_carries_the_matrix_it_flies():
-    from ramair.dynamics.eom import P_AM
+    from ramair.dynamics.eom import PA
     from ramair.dynamics.model import DynamicsModel
 
     system = load_system(EXAMPLES / "small-36m2.toml")
     m = DynamicsModel.from_system(system, 400.0)
     assert m.apparent_masses == "barrows"
-    assert m.params[P_AM : P_AM + 36] == pytest.approx(m.apparent_matrix.ravel())
+    assert m.params[PA.AM : PA.AM + 36] == pytest.approx(m.apparent_matrix.ravel())
     from ramair.atmosphere import density
 
     expected = barrows_apparent_mass(system, density(400.0)).matrix

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from ramair.dynamics.apparent_mass import apparent_mass, arc_height
+from ramair.dynamics.eom import S6
 from ramair.dynamics.equilibrium import trimmed_state
 from ramair.dynamics.history import columns, key_figures
 from ramair.dynamics.inputs import ControlSchedule, Ramp
@@ -92,7 +93,7 @@ def test_controller_reads_the_state(small_model):
     x0, _ = trimmed_state(small_model, 0.0, 400.0)
 
     def controller(t, states):
-        th, u, w = states[:, 4], states[:, 6], states[:, 8]
+        th, u, w = states[:, S6.THETA], states[:, S6.U], states[:, S6.W]
         descent = -np.sin(th) * u + np.cos(th) * w
         cmd = np.clip((descent - 3.0) * 1.0, 0.0, np.pi / 2)
         return np.stack([cmd, cmd], axis=1)
@@ -188,25 +189,25 @@ def test_rigid_body_conserves_energy_without_air(small_model):
     from ramair.dynamics import eom as E
 
     prm = small_model.params.copy()
-    prm[E.P_AM : E.P_AM + 36] = 0.0
+    prm[E.PA.AM : E.PA.AM + 36] = 0.0
     for k in (
-        E.P_IAIRX,
-        E.P_IAIRY,
-        E.P_IAIRZ,
-        E.P_MAIR,
-        E.P_CMQ,
-        E.P_CLQ,
-        E.P_CLP,
-        E.P_CYB,
-        E.P_CLB,
-        E.P_CNB,
+        E.P6.IAIRX,
+        E.P6.IAIRY,
+        E.P6.IAIRZ,
+        E.P6.MAIR,
+        E.PA.CMQ,
+        E.PA.CLQ,
+        E.PA.CLP,
+        E.PA.CYB,
+        E.PA.CLB,
+        E.PA.CNB,
     ):
         prm[k] = 0.0  # no air masses, no rate or sideslip derivatives
     fabric_mass, fabric_inertia = 10.0, np.array([80.0, 15.0, 90.0])
-    prm[E.P_MC] = fabric_mass
-    prm[E.P_ICX] += fabric_inertia[0]
-    prm[E.P_ICY] += fabric_inertia[1]
-    prm[E.P_ICZ] += fabric_inertia[2]
+    prm[E.P6.MC] = fabric_mass
+    prm[E.P6.ICX] += fabric_inertia[0]
+    prm[E.P6.ICY] += fabric_inertia[1]
+    prm[E.P6.ICZ] += fabric_inertia[2]
     zero = np.zeros_like
     vacuum = dataclasses.replace(
         small_model,
@@ -223,8 +224,8 @@ def test_rigid_body_conserves_energy_without_air(small_model):
     x0[9:12] = [0.05, -0.04, 0.05]  # roll, pitch and yaw rates
     h = simulate(vacuum, x0, 4.0, 0.002, record_every=100)
     assert h.status[0] == RUNNING
-    m = prm[E.P_MP]
-    r = np.array([prm[E.P_RPX], 0.0, prm[E.P_RPZ]])
+    m = prm[E.P6.MP]
+    r = np.array([prm[E.PA.RPX], 0.0, prm[E.PA.RPZ]])
     energies = []
     for x in h.states[0]:
         v, w = x[6:9], x[9:12]
@@ -354,26 +355,26 @@ def test_modes_are_named_by_their_eigenvectors(name, apparent, phugoid_period, p
     # the ratio is the independent one: α = atan(w/u), γ = Θ − α from the eigenvector
     k = int(np.argmin(np.abs(lam - ph.eigenvalue)))
     d = dict(zip(STATES, vec[:, k], strict=True))
-    from ramair.dynamics.eom import THETA, U, W
+    from ramair.dynamics.eom import S6
 
-    u0, w0 = r.state[U], r.state[W]
+    u0, w0 = r.state[S6.U], r.state[S6.W]
 
     def slope(part):  # ∂α along the real or imaginary part of the eigenvector, by difference
         e = 1e-6
-        return (np.arctan2(w0 + e * part(d[W]), u0 + e * part(d[U])) - np.arctan2(w0, u0)) / e
+        return (np.arctan2(w0 + e * part(d[S6.W]), u0 + e * part(d[S6.U])) - np.arctan2(w0, u0)) / e
 
     da = slope(np.real) + 1j * slope(np.imag)
-    assert abs(da) / abs(d[THETA] - da) == pytest.approx(ratio(ph), rel=1e-4)
+    assert abs(da) / abs(d[S6.THETA] - da) == pytest.approx(ratio(ph), rel=1e-4)
 
 
 def test_the_largest_theta_of_a_flare_is_taken_after_the_input(small_model):
     """A run that starts swinging (θ 15° above trim) and flares later: the start's swing is
     not the flare's largest θ."""
-    from ramair.dynamics.eom import THETA
+    from ramair.dynamics.eom import S6
 
     x, _ = trimmed_state(small_model, 0.0, 400.0)
     x = x.copy()
-    x[THETA] += np.radians(15.0)
+    x[S6.THETA] += np.radians(15.0)
     late = ControlSchedule((Ramp(20.0, 1.0, np.radians(90.0)),))
     h = simulate(small_model, x, 40.0, dt=0.02, controls=late)
     kf = key_figures(h)
@@ -392,7 +393,7 @@ def test_the_serial_and_parallel_kernels_fly_the_same(small_model):
 
     x, _ = trimmed_state(small_model, 0.0, 400.0)
     states = np.array([x, x, x, x, x])
-    states[:, E.THETA] += np.radians([0.0, 2.0, 4.0, 6.0, 8.0])
+    states[:, E.S6.THETA] += np.radians([0.0, 2.0, 4.0, 6.0, 8.0])
     few = simulate(small_model, states[: PARALLEL_FROM - 1], 20.0, dt=0.02, controls=FLARE)
     many = simulate(small_model, states, 20.0, dt=0.02, controls=FLARE)
     assert np.array_equal(few.states, many.states[: PARALLEL_FROM - 1])

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ramair.atmosphere import StandardAtmosphere, density
-from ramair.dynamics.eom import P_RHO_REF
+from ramair.dynamics.eom import PA
 from ramair.dynamics.model import DynamicsModel
 from ramair.dynamics.scenario import load_scenario, run_scenario
 from ramair.environment import Environment
@@ -26,7 +26,7 @@ def test_the_environment_sets_the_density():
     h = np.arange(hot.rho_table.size) * 10.0 - 500.0  # the model's table: −500 m by 10 m
     assert hot.rho_table == pytest.approx(air.density(h), rel=1e-12)
     assert isa.rho_table == pytest.approx(density(h), rel=1e-12)
-    assert hot.params[P_RHO_REF] == pytest.approx(air.density(400.0), rel=1e-12)
+    assert hot.params[PA.RHO_REF] == pytest.approx(air.density(400.0), rel=1e-12)
 
 
 def test_a_raised_ground_ends_the_run_there(tmp_path):

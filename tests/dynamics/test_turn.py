@@ -38,15 +38,15 @@ def test_the_flown_turn_agrees_with_the_turn_scenario():
     """The §8.2 scenario (21° right from 1000 m, 60 s) has settled by its last 20 s, about
     600 m up: flown_turn read at the same height gives the same heading rate and bank. (The
     heading rate ψ̇ = (q sin φ + r cos φ)/cos Θ, not the body yaw rate r, is the turn rate.)"""
-    from ramair.dynamics.eom import PSI, Z
+    from ramair.dynamics.eom import S6
     from ramair.dynamics.scenario import load_scenario, run_scenario
 
     h = run_scenario(load_scenario(EXAMPLES / "scenarios" / "turn.toml"))
     s = h.states[0]
     last = h.t >= h.t[-1] - 20.0
-    rate = np.gradient(np.unwrap(s[:, PSI]), h.t)[last].mean()
-    flown = flown_turn(load_system(TURN), math.radians(21.0), float(-s[last, Z].mean()))
-    assert flown.altitude == pytest.approx(-s[last, Z].mean(), abs=15.0)
+    rate = np.gradient(np.unwrap(s[:, S6.PSI]), h.t)[last].mean()
+    flown = flown_turn(load_system(TURN), math.radians(21.0), float(-s[last, S6.Z].mean()))
+    assert flown.altitude == pytest.approx(-s[last, S6.Z].mean(), abs=15.0)
     assert flown.turn_rate == pytest.approx(rate, rel=0.02)
     assert flown.bank == pytest.approx(s[last, 3].mean(), abs=math.radians(0.3))
 

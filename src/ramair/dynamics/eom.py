@@ -1,4 +1,6 @@
-"""Rigid-body 6-DOF equations of motion of a ram-air system with apparent mass (§7–8).
+"""Rigid-body 6-DOF equations of motion of a ram-air system with apparent mass (§7–8), and
+the compiled pieces every dynamics model shares: the declared layouts, the aerodynamic
+tables and the loads of the canopy and of a point part.
 
 See docs/dynamics.md for the derivation. In brief: body axes are fixed to the rigid system
 with their origin at the canopy quarter chord C (x along the chord, forward; z down in the
@@ -16,74 +18,108 @@ F holds the aerodynamic forces at C, L and P
 the payload (at P) and the canopy fabric (at C); the air enclosed in the cells has mass but
 no weight (it is buoyed).
 
-State (12): x, y, z of C in earth axes (NED, m); φ, Θ, ψ (rad, 3-2-1 Euler angles of the
-body axes); u, v, w (m/s, body); p, q, r (rad/s, body).
+The state and parameter vectors are declared below as Layouts (`ramair.dynamics.layout`):
+CANOPY_STATE (the 6-DOF's whole state, and the first twelve of the 9-DOF's), AERO_PARAMS
+(what every model's parameter vector begins with) and RIGID_PARAMS.
 """
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ramair.compiled import keep_cache_current
-from ramair.wind import GUST_ONE_MINUS_COSINE
+from ramair.dynamics.layout import Layout, Slot
 
-# State layout.
-X, Y, Z, PHI, THETA, PSI, U, V, W, P, Q, R = range(12)
-N_STATE = 12
 #: Floating-point liberties of the compiled kernels: fused multiply-adds, reciprocals for
 #: repeated divisors, no signed zeros. Not "nnan"/"ninf": a diverging run must still be
 #: seen (np.isfinite), and not "afn": glibc's own sincos and atan2 are faster here.
 FAST = {"nsz", "arcp", "contract"}
 
-# Parameter layout (a float64 vector, so one compiled kernel serves every system).
-(
-    P_S,
-    P_B,
-    P_C,
-    P_G,
-    P_RPX,
-    P_RPZ,
-    P_MP,
-    P_MC,
-    P_MAIR,
-    P_ICX,
-    P_ICY,
-    P_ICZ,
-    P_IXZ,
-    P_IAIRX,
-    P_IAIRY,
-    P_IAIRZ,
-    P_RHO_REF,
-    P_CYB,
-    P_CLB,
-    P_CLP,
-    P_CLR,
-    P_CNB,
-    P_CNR_F,
-    P_CMQ,
-    P_ARM,
-    P_ALPHA0,
-    P_DALPHA,
-    P_NALPHA,
-    P_DBRAKE,
-    P_NBRAKE,
-    P_H0,
-    P_DH,
-    P_NH,
-    P_CLQ,
-    P_GROUND,
-    P_PAYLOAD_FIXED,
-) = range(36)
-#: The apparent-mass matrix (6 × 6, row-major, about C, at the reference density) follows:
-#: [p_a; h_a] = A·[v_r; ω] — diagonal for Lissaman & Brown, coupled for Barrows.
-P_AM = 36
-#: Then the inverse of the whole mass matrix in closed form (`model.mass_matrix_inverse`):
-#: M(s) = M_0 + s·M_ρ with s = ρ/ρ_ref, and M(1) = L Lᵀ, L⁻¹ M_ρ L⁻ᵀ = Q Λ Qᵀ, so that
-#: M(s)⁻¹ = B diag(1/(1 + (s − 1) λ_i)) Bᵀ with B = L⁻ᵀ Q (36, row-major) and λ (6).
-P_MINV_B = P_AM + 36
-P_MINV_L = P_MINV_B + 36
-N_PARAM = P_MINV_L + 6
+CANOPY_STATE = Layout(
+    "canopy state",
+    (
+        Slot("x", "m", "north position of the canopy quarter chord C (earth axes, NED)"),
+        Slot("y", "m", "east position of C"),
+        Slot("z", "m", "down position of C (altitude −z)"),
+        Slot("phi", "rad", "bank φ of the canopy's body axes (3-2-1 Euler angles)"),
+        Slot("theta", "rad", "pitch Θ of the canopy's body axes"),
+        Slot("psi", "rad", "heading ψ of the canopy's body axes"),
+        Slot("u", "m/s", "velocity of C, body x (forward along the chord)"),
+        Slot("v", "m/s", "velocity of C, body y (right)"),
+        Slot("w", "m/s", "velocity of C, body z (down, normal to the chord)"),
+        Slot("p", "rad/s", "roll rate of the canopy, body axes"),
+        Slot("q", "rad/s", "pitch rate of the canopy"),
+        Slot("r", "rad/s", "yaw rate of the canopy"),
+    ),
+)
+#: The rigid 6-DOF's state is the canopy's.
+RIGID_STATE = CANOPY_STATE
+S6 = RIGID_STATE.index
+
+AERO_PARAMS = Layout(
+    "aero params",
+    (
+        Slot("s", "m²", "canopy area S"),
+        Slot("b", "m", "span b"),
+        Slot("c", "m", "chord c"),
+        Slot("g", "m/s²", "acceleration of gravity"),
+        Slot("rpx", "m", "rigged payload position from C, body x: R sin μ"),
+        Slot("rpz", "m", "rigged payload position from C, body z: R cos μ"),
+        Slot("rho_ref", "kg/m³", "density the apparent and enclosed masses are given at"),
+        Slot("cyb", "1/rad", "side force per sideslip C_Yβ"),
+        Slot("clb", "1/rad", "roll per sideslip C_lβ"),
+        Slot("clp", "—", "roll damping C_lp per pb/2V"),
+        Slot("clr", "—", "roll due to yaw rate C_lr per unit C_L, per rb/2V"),
+        Slot("cnb", "1/rad", "yaw per sideslip C_nβ"),
+        Slot("cnr_f", "—", "yaw damping C_nr per unit C_D, per rb/2V"),
+        Slot("cmq", "—", "pitch damping C_mq per qc/2V"),
+        Slot("arm", "—", "moment arm of an asymmetric pull over the span"),
+        Slot("alpha0", "rad", "first angle of attack of the tables"),
+        Slot("dalpha", "rad", "angle-of-attack step of the tables"),
+        Slot("nalpha", "—", "angles of attack in the tables"),
+        Slot("dbrake", "rad", "brake step of the canopy tables"),
+        Slot("nbrake", "—", "brake deflections in the canopy tables"),
+        Slot("h0", "m", "first altitude of the density table"),
+        Slot("dh", "m", "altitude step of the density table"),
+        Slot("nh", "—", "altitudes in the density table"),
+        Slot("clq", "—", "lift per qc/2V, C_Lq"),
+        Slot("ground", "m", "ground elevation (MSL): a run stops when the payload reaches it"),
+        Slot("payload_fixed", "—", "1 when the payload's coefficients do not vary with α"),
+        Slot("reach", "m", "how far below C any part can be (the ground test's margin)"),
+        Slot("am", "kg, kg·m, kg·m²", "apparent-mass matrix about C, 6 × 6 at ρ_ref", 36),
+    ),
+)
+
+RIGID_PARAMS = Layout(
+    "rigid params",
+    (
+        Slot("mp", "kg", "payload mass"),
+        Slot("mc", "kg", "canopy fabric mass (at C)"),
+        Slot("mair", "kg", "enclosed air at ρ_ref (at C)"),
+        Slot("icx", "kg·m²", "rigid inertia about C, x (payload and fabric)"),
+        Slot("icy", "kg·m²", "rigid inertia about C, y"),
+        Slot("icz", "kg·m²", "rigid inertia about C, z"),
+        Slot("ixz", "kg·m²", "rigid product of inertia about C, xz"),
+        Slot("iairx", "kg·m²", "enclosed air's inertia at ρ_ref, x"),
+        Slot("iairy", "kg·m²", "enclosed air's inertia at ρ_ref, y"),
+        Slot("iairz", "kg·m²", "enclosed air's inertia at ρ_ref, z"),
+        Slot("minv_b", "—", "B of M(s)⁻¹ = B diag(1/(1 + (s − 1)λ)) Bᵀ, 6 × 6", 36),
+        Slot("minv_l", "—", "λ of the same", 6),
+    ),
+    base=AERO_PARAMS,
+)
+PA = AERO_PARAMS.index
+P6 = RIGID_PARAMS.index
+
+#: The arrays every model's kernel takes after its parameters: the AeroModel tabulated
+#: over α (the canopy's also over symmetric brake) and the ISA density over altitude.
+AeroTables = namedtuple(
+    "AeroTables",
+    "canopy_cl canopy_cd canopy_cm lines_cl lines_cd payload_cl payload_cd rho",
+)
 
 
 @njit(cache=True, inline="always", fastmath=True)
@@ -141,67 +177,130 @@ def _point_force(q_s, ux, uy, uz, speed, cl, cd):  # pragma: no cover - compiled
 @njit(cache=True, inline="always")
 def _am_row(prm, i, a0, a1, a2, a3, a4, a5):  # pragma: no cover - compiled
     """Row i of the apparent-mass matrix (at the reference density) times a 6-vector."""
-    k = P_AM + 6 * i
+    k = PA.AM + 6 * i
     return (
         prm[k] * a0 + prm[k + 1] * a1 + prm[k + 2] * a2
         + prm[k + 3] * a3 + prm[k + 4] * a4 + prm[k + 5] * a5
     )  # fmt: skip
 
 
+@njit(cache=True, inline="always", fastmath=FAST)
+def _canopy_loads(prm, tab, rho, vrx, vry, vrz, p, q, r, brake_l, brake_r):  # pragma: no cover
+    """Force and moment of the canopy at C (body axes, N and N·m) from its air-relative
+    velocity (m/s), its rates (rad/s) and the brakes (rad)."""
+    S, b, c = prm[PA.S], prm[PA.B], prm[PA.C]
+    a0, da, na = prm[PA.ALPHA0], prm[PA.DALPHA], int(prm[PA.NALPHA])
+    db, nb = prm[PA.DBRAKE], int(prm[PA.NBRAKE])
+    sc = np.sqrt(vrx * vrx + vry * vry + vrz * vrz)
+    alpha_c = np.arctan2(vrz, vrx)
+    beta_c = np.arcsin(vry / sc)
+    qs_c = 0.5 * rho * sc * sc * S
+    bl = brake_l if brake_l > 0.0 else 0.0
+    br = brake_r if brake_r > 0.0 else 0.0
+    cl_l = _interp2(tab.canopy_cl, a0, da, na, 0.0, db, nb, alpha_c, bl)
+    cd_l = _interp2(tab.canopy_cd, a0, da, na, 0.0, db, nb, alpha_c, bl)
+    cm_l = _interp2(tab.canopy_cm, a0, da, na, 0.0, db, nb, alpha_c, bl)
+    if br == bl:
+        cl_r, cd_r, cm_r = cl_l, cd_l, cm_l
+    else:
+        cl_r = _interp2(tab.canopy_cl, a0, da, na, 0.0, db, nb, alpha_c, br)
+        cd_r = _interp2(tab.canopy_cd, a0, da, na, 0.0, db, nb, alpha_c, br)
+        cm_r = _interp2(tab.canopy_cm, a0, da, na, 0.0, db, nb, alpha_c, br)
+    cl = 0.5 * (cl_l + cl_r) + prm[PA.CLQ] * q * c / (2.0 * sc)
+    cd = 0.5 * (cd_l + cd_r)
+    cm = 0.5 * (cm_l + cm_r) + prm[PA.CMQ] * q * c / (2.0 * sc)
+    # Asymmetric brakes act on the outer part of one side: the side-to-side difference of
+    # lift and drag increments, on the arm of the deflected part (§8.2: 3/32 for the outer half).
+    # The lateral derivatives are strip-theory (stability-axis) quantities, and the brake
+    # increments' moments lie there too (a drag change at ±y acts about the lift direction z_s,
+    # a lift change about the relative wind x_s): rates are resolved in stability axes
+    # (x_s along the relative wind in the plane of symmetry) and the moments rotated back.
+    arm = prm[PA.ARM]
+    sxz = np.sqrt(vrx * vrx + vrz * vrz)
+    ca, sa = vrx / sxz, vrz / sxz  # cos α, sin α
+    p_s = p * ca + r * sa
+    r_s = r * ca - p * sa
+    cn_s = arm * (cd_r - cd_l) + prm[PA.CNB] * beta_c + prm[PA.CNR_F] * cd * r_s * b / (2.0 * sc)
+    croll_s = (
+        -arm * (cl_r - cl_l)
+        + prm[PA.CLB] * beta_c
+        + prm[PA.CLP] * p_s * b / (2.0 * sc)
+        + prm[PA.CLR] * cl * r_s * b / (2.0 * sc)
+    )
+    croll = croll_s * ca - cn_s * sa
+    cn = croll_s * sa + cn_s * ca
+    cy = prm[PA.CYB] * beta_c
+    fx, fy, fz = _point_force(qs_c, vrx, vry, vrz, sc, cl, cd)
+    fy += qs_c * cy
+    return fx, fy, fz, qs_c * b * croll, qs_c * c * cm, qs_c * b * cn
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _part_force(prm, tab, rho, ux, uy, uz, payload):  # pragma: no cover - compiled
+    """Force (body axes, N) on the lines (payload False) or the payload (True), from the
+    part's own air-relative velocity (m/s, body axes)."""
+    a0, da, na = prm[PA.ALPHA0], prm[PA.DALPHA], int(prm[PA.NALPHA])
+    sp = np.sqrt(ux * ux + uy * uy + uz * uz)
+    qs = 0.5 * rho * sp * sp * prm[PA.S]
+    if not payload:
+        al = np.arctan2(uz, ux)
+        cl_k = _interp1(tab.lines_cl, a0, da, na, al)
+        cd_k = _interp1(tab.lines_cd, a0, da, na, al)
+    elif prm[PA.PAYLOAD_FIXED] != 0.0:  # coefficients that do not vary need no angle
+        cl_k, cd_k = tab.payload_cl[0], tab.payload_cd[0]
+    else:
+        al = np.arctan2(uz, ux)
+        cl_k = _interp1(tab.payload_cl, a0, da, na, al)
+        cd_k = _interp1(tab.payload_cd, a0, da, na, al)
+    return _point_force(qs, ux, uy, uz, sp, cl_k, cd_k)
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _rotation(cph, sph, cth, sth, cps, sps):  # pragma: no cover - compiled
+    """R_bn, earth (NED) → body, row-major, from the cosines and sines of 3-2-1 Euler
+    angles φ, Θ, ψ."""
+    return (
+        cth * cps,
+        cth * sps,
+        -sth,
+        sph * sth * cps - cph * sps,
+        sph * sth * sps + cph * cps,
+        sph * cth,
+        cph * sth * cps + sph * sps,
+        cph * sth * sps - sph * cps,
+        cph * cth,
+    )
+
+
 # The derivative and the batch kernel it is inlined into carry the same flags (a callee's
 # flags are dropped on inlining), so the equilibrium and the runs do the same arithmetic.
 @njit(cache=True, error_model="numpy", inline="always", fastmath=FAST)
 def derivative(
-    state,
-    brake_l,
-    brake_r,
-    wind,
-    wind_grad,
-    wind_rate,
-    prm,
-    canopy_cl,
-    canopy_cd,
-    canopy_cm,
-    lines_cl,
-    lines_cd,
-    payload_cl,
-    payload_cd,
-    rho_table,
-    out,
-    rhs,
-):  # pragma: no cover
-    """State derivative of one trajectory into `out`; returns nothing.
+    state, brake_l, brake_r, wind, wind_grad, wind_rate, prm, tab, out, rhs
+):  # pragma: no cover - compiled
+    """State derivative of one rigid 6-DOF trajectory into `out`; returns nothing.
 
     brake_l, brake_r: trailing-edge deflections (rad); wind: air velocity in earth axes
     (m/s, NED); wind_grad: its gradient with altitude, dw/dh (1/s); wind_rate: its rate of
     change at a fixed point, ∂w/∂t (m/s²) — the rate along the path is ∂w/∂t + dw/dh·ḣ;
-    prm: parameter vector; tables: aerodynamic coefficients over α (and symmetric brake);
-    rho_table: ISA density over altitude; rhs (6): scratch space.
+    prm: RIGID_PARAMS; tab: AeroTables; rhs (6): scratch space.
     """
-    S, b, c, g = prm[P_S], prm[P_B], prm[P_C], prm[P_G]
-    rpx, rpz = prm[P_RPX], prm[P_RPZ]
+    g = prm[PA.G]
+    rpx, rpz = prm[PA.RPX], prm[PA.RPZ]
     rlx, rlz = 0.5 * rpx, 0.5 * rpz
-    a0, da, na = prm[P_ALPHA0], prm[P_DALPHA], int(prm[P_NALPHA])
-    db, nb = prm[P_DBRAKE], int(prm[P_NBRAKE])
 
-    phi, th, psi = state[PHI], state[THETA], state[PSI]
-    u, v, w = state[U], state[V], state[W]
-    p, q, r = state[P], state[Q], state[R]
+    phi, th, psi = state[S6.PHI], state[S6.THETA], state[S6.PSI]
+    u, v, w = state[S6.U], state[S6.V], state[S6.W]
+    p, q, r = state[S6.P], state[S6.Q], state[S6.R]
     cph, sph = np.cos(phi), np.sin(phi)
     cth, sth = np.cos(th), np.sin(th)
-    cps, sps = np.cos(psi), np.sin(psi)
-    # R_bn: earth (NED) → body
-    r00, r01, r02 = cth * cps, cth * sps, -sth
-    r10 = sph * sth * cps - cph * sps
-    r11 = sph * sth * sps + cph * cps
-    r12 = sph * cth
-    r20 = cph * sth * cps + sph * sps
-    r21 = cph * sth * sps - sph * cps
-    r22 = cph * cth
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rotation(
+        cph, sph, cth, sth, np.cos(psi), np.sin(psi)
+    )
 
-    h = -state[Z]
-    rho = _interp1(rho_table, prm[P_H0], prm[P_DH], int(prm[P_NH]), h)
-    scale = rho / prm[P_RHO_REF]  # apparent and enclosed masses scale with density
+    h = -state[S6.Z]
+    rho = _interp1(tab.rho, prm[PA.H0], prm[PA.DH], int(prm[PA.NH]), h)
+    scale = rho / prm[PA.RHO_REF]  # apparent and enclosed masses scale with density
 
     wbx = r00 * wind[0] + r01 * wind[1] + r02 * wind[2]
     wby = r10 * wind[0] + r11 * wind[1] + r12 * wind[2]
@@ -209,70 +308,14 @@ def derivative(
     vrx, vry, vrz = u - wbx, v - wby, w - wbz
 
     # --- canopy at C -------------------------------------------------------------------
-    sc = np.sqrt(vrx * vrx + vry * vry + vrz * vrz)
-    alpha_c = np.arctan2(vrz, vrx)
-    beta_c = np.arcsin(vry / sc)
-    qs_c = 0.5 * rho * sc * sc * S
-    bl = brake_l if brake_l > 0.0 else 0.0
-    br = brake_r if brake_r > 0.0 else 0.0
-    cl_l = _interp2(canopy_cl, a0, da, na, 0.0, db, nb, alpha_c, bl)
-    cd_l = _interp2(canopy_cd, a0, da, na, 0.0, db, nb, alpha_c, bl)
-    cm_l = _interp2(canopy_cm, a0, da, na, 0.0, db, nb, alpha_c, bl)
-    if br == bl:
-        cl_r, cd_r, cm_r = cl_l, cd_l, cm_l
-    else:
-        cl_r = _interp2(canopy_cl, a0, da, na, 0.0, db, nb, alpha_c, br)
-        cd_r = _interp2(canopy_cd, a0, da, na, 0.0, db, nb, alpha_c, br)
-        cm_r = _interp2(canopy_cm, a0, da, na, 0.0, db, nb, alpha_c, br)
-    cl = 0.5 * (cl_l + cl_r) + prm[P_CLQ] * q * c / (2.0 * sc)
-    cd = 0.5 * (cd_l + cd_r)
-    cm = 0.5 * (cm_l + cm_r) + prm[P_CMQ] * q * c / (2.0 * sc)
-    # Asymmetric brakes act on the outer part of one side: the side-to-side difference of
-    # lift and drag increments, on the arm of the deflected part (§8.2: 3/32 for the outer half).
-    # The lateral derivatives are strip-theory (stability-axis) quantities, and the brake
-    # increments' moments lie there too (a drag change at ±y acts about the lift direction z_s,
-    # a lift change about the relative wind x_s): rates are resolved in stability axes
-    # (x_s along the relative wind in the plane of symmetry) and the moments rotated back.
-    arm = prm[P_ARM]
-    sxz = np.sqrt(vrx * vrx + vrz * vrz)
-    ca, sa = vrx / sxz, vrz / sxz  # cos α, sin α
-    p_s = p * ca + r * sa
-    r_s = r * ca - p * sa
-    cn_s = arm * (cd_r - cd_l) + prm[P_CNB] * beta_c + prm[P_CNR_F] * cd * r_s * b / (2.0 * sc)
-    croll_s = (
-        -arm * (cl_r - cl_l)
-        + prm[P_CLB] * beta_c
-        + prm[P_CLP] * p_s * b / (2.0 * sc)
-        + prm[P_CLR] * cl * r_s * b / (2.0 * sc)
-    )
-    croll = croll_s * ca - cn_s * sa
-    cn = croll_s * sa + cn_s * ca
-    cy = prm[P_CYB] * beta_c
-    fx, fy, fz = _point_force(qs_c, vrx, vry, vrz, sc, cl, cd)
-    fy += qs_c * cy
-    mx = qs_c * b * croll
-    my = qs_c * c * cm
-    mz = qs_c * b * cn
+    fx, fy, fz, mx, my, mz = _canopy_loads(prm, tab, rho, vrx, vry, vrz, p, q, r, brake_l, brake_r)
 
     # --- lines at L and payload at P ------------------------------------------------------
     for k in range(2):
         rx = rlx if k == 0 else rpx
         rz = rlz if k == 0 else rpz
         ox, oy, oz = _cross(p, q, r, rx, 0.0, rz)
-        ux, uy, uz = vrx + ox, vry + oy, vrz + oz
-        sp = np.sqrt(ux * ux + uy * uy + uz * uz)
-        qs = 0.5 * rho * sp * sp * S
-        if k == 0:
-            al = np.arctan2(uz, ux)
-            cl_k = _interp1(lines_cl, a0, da, na, al)
-            cd_k = _interp1(lines_cd, a0, da, na, al)
-        elif prm[P_PAYLOAD_FIXED] != 0.0:  # coefficients that do not vary need no angle
-            cl_k, cd_k = payload_cl[0], payload_cd[0]
-        else:
-            al = np.arctan2(uz, ux)
-            cl_k = _interp1(payload_cl, a0, da, na, al)
-            cd_k = _interp1(payload_cd, a0, da, na, al)
-        gx, gy, gz = _point_force(qs, ux, uy, uz, sp, cl_k, cd_k)
+        gx, gy, gz = _part_force(prm, tab, rho, vrx + ox, vry + oy, vrz + oz, k == 1)
         fx += gx
         fy += gy
         fz += gz
@@ -283,7 +326,7 @@ def derivative(
 
     # --- gravity: payload at P, canopy fabric at C; the enclosed air is buoyed ---------------
     gbx, gby, gbz = r02 * g, r12 * g, r22 * g
-    mp, mc = prm[P_MP], prm[P_MC]
+    mp, mc = prm[P6.MP], prm[P6.MC]
     fx += (mp + mc) * gbx
     fy += (mp + mc) * gby
     fz += (mp + mc) * gbz
@@ -293,13 +336,13 @@ def derivative(
     mz += tz
 
     # --- masses about C --------------------------------------------------------------------
-    mair = prm[P_MAIR] * scale
+    mair = prm[P6.MAIR] * scale
     m = mp + mc + mair
     gx_, gz_ = mp * rpx / m, mp * rpz / m  # inertial centre (air and fabric at C)
-    ixx = prm[P_ICX] + prm[P_IAIRX] * scale
-    iyy = prm[P_ICY] + prm[P_IAIRY] * scale
-    izz = prm[P_ICZ] + prm[P_IAIRZ] * scale
-    ixz = prm[P_IXZ]
+    ixx = prm[P6.ICX] + prm[P6.IAIRX] * scale
+    iyy = prm[P6.ICY] + prm[P6.IAIRY] * scale
+    izz = prm[P6.ICZ] + prm[P6.IAIRZ] * scale
+    ixz = prm[P6.IXZ]
 
     # rigid momenta about C: p = m(v + ω×r_g), h = I_C ω + m r_g×v
     ox, oy, oz = _cross(p, q, r, gx_, 0.0, gz_)
@@ -319,10 +362,10 @@ def derivative(
 
     c1 = _cross(p, q, r, px_ + pax, py_ + pay, pz_ + paz)
     # d(R_bn w)/dt = R_bn ẇ − ω × (R_bn w), with ẇ = ∂w/∂t + dw/dh·ḣ along the path
-    out[X] = r00 * u + r10 * v + r20 * w
-    out[Y] = r01 * u + r11 * v + r21 * w
-    out[Z] = r02 * u + r12 * v + r22 * w
-    climb = -out[Z]
+    out[S6.X] = r00 * u + r10 * v + r20 * w
+    out[S6.Y] = r01 * u + r11 * v + r21 * w
+    out[S6.Z] = r02 * u + r12 * v + r22 * w
+    climb = -out[S6.Z]
     e0 = wind_rate[0] + wind_grad[0] * climb
     e1 = wind_rate[1] + wind_grad[1] * climb
     e2 = wind_rate[2] + wind_grad[2] * climb
@@ -339,307 +382,41 @@ def derivative(
     # the static aerodynamic moments the AeroModel already gives (§8.2 drops the like term
     # of the turn equation for the same reason), so it is not added again. (With Barrows'
     # coupled matrix its part from the rates, v_r × A_vω ω, is not in the static moments:
-    # adding it is an open item of issue 14 — it moves the flare, the phugoid and the turn.)
+    # adding it is an open item — it moves the flare, the phugoid and the turn.)
     rhs[3] = mx - c2[0] - c3[0]
     rhs[4] = my - c2[1] - c3[1]
     rhs[5] = mz - c2[2] - c3[2]
     # the air's own acceleration drives the apparent mass: A·[d(R_bn w)/dt; 0]
     a0w, a1w, a2w = wdx - ow[0], wdy - ow[1], wdz - ow[2]
     for i in range(6):  # _am_row's first three columns: without "nnan" 0·x is not dropped
-        k = P_AM + 6 * i
+        k = PA.AM + 6 * i
         rhs[i] += scale * (prm[k] * a0w + prm[k + 1] * a1w + prm[k + 2] * a2w)
-    # ν̇ = M(s)⁻¹·rhs = B·diag(1/(1 + (s − 1) λ))·Bᵀ·rhs (see P_MINV_B)
+    # ν̇ = M(s)⁻¹·rhs = B·diag(1/(1 + (s − 1) λ))·Bᵀ·rhs (see RIGID_PARAMS' minv_b)
     for i in range(6):
         acc = 0.0
         for k in range(6):
-            acc += prm[P_MINV_B + 6 * k + i] * rhs[k]
-        out[U + i] = acc / (1.0 + (scale - 1.0) * prm[P_MINV_L + i])
+            acc += prm[P6.MINV_B + 6 * k + i] * rhs[k]
+        out[S6.U + i] = acc / (1.0 + (scale - 1.0) * prm[P6.MINV_L + i])
     for i in range(6):
-        rhs[i] = out[U + i]
+        rhs[i] = out[S6.U + i]
     for i in range(6):
         acc = 0.0
         for k in range(6):
-            acc += prm[P_MINV_B + 6 * i + k] * rhs[k]
-        out[U + i] = acc
+            acc += prm[P6.MINV_B + 6 * i + k] * rhs[k]
+        out[S6.U + i] = acc
 
     # kinematics
+    _euler_rates(cph, sph, cth, sth, p, q, r, out, S6.PHI)
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def _euler_rates(cph, sph, cth, sth, p, q, r, out, at):  # pragma: no cover - compiled
+    """3-2-1 Euler-angle rates (φ̇, Θ̇, ψ̇) of body rates p, q, r (rad/s) into
+    out[at : at + 3], from the cosines and sines of φ and Θ."""
     tth = sth / cth
-    out[PHI] = p + (q * sph + r * cph) * tth
-    out[THETA] = q * cph - r * sph
-    out[PSI] = (q * sph + r * cph) / cth
-
-
-# ---------------------------------------------------------------------------------------------
-# Compiled integration kernels. They live beside the state derivative they inline so that
-# numba's on-disk cache, which tracks only the file a function is defined in, is refreshed
-# whenever the equations change (`integrate.py` holds the Python side).
-# ---------------------------------------------------------------------------------------------
-RUNNING, GROUND, NOT_FINITE, TUMBLING = 0, 1, 2, 3
-
-
-@njit(cache=True, inline="always")
-def _table_at(times, values, side, t):
-    n = times.size
-    if t <= times[0]:
-        return values[0, side]
-    if t >= times[n - 1]:
-        return values[n - 1, side]
-    k = 0
-    while times[k + 1] < t:
-        k += 1
-    f = (t - times[k]) / (times[k + 1] - times[k])
-    return values[k, side] * (1.0 - f) + values[k + 1, side] * f
-
-
-@njit(cache=True, inline="always")
-def _wind(t, h, gusts, wind_h, wind_v, out_v, out_grad, out_rate):  # pragma: no cover - compiled
-    """Air velocity (m/s), its gradient with altitude (the profile's, 1/s) and its rate at a
-    fixed point (the gusts', m/s²) at time t (s) and altitude h (m)."""
-    n = wind_h.size
-    if h <= wind_h[0]:
-        k, f, grad = 0, 0.0, 0.0
-    elif h >= wind_h[n - 1]:
-        k, f, grad = n - 2, 1.0, 0.0
-    else:
-        k = 0
-        while wind_h[k + 1] < h:
-            k += 1
-        f = (h - wind_h[k]) / (wind_h[k + 1] - wind_h[k])
-        grad = 1.0 / (wind_h[k + 1] - wind_h[k])
-    for i in range(3):
-        out_v[i] = wind_v[k, i] * (1.0 - f) + wind_v[k + 1, i] * f
-        out_grad[i] = (wind_v[k + 1, i] - wind_v[k, i]) * grad
-        out_rate[i] = 0.0
-    for g in range(gusts.shape[0]):
-        kind, t0, dur, rise = gusts[g, 0], gusts[g, 1], gusts[g, 2], gusts[g, 3]
-        s = t - t0
-        if s < 0.0 or s > dur:
-            continue
-        if int(kind) == GUST_ONE_MINUS_COSINE:
-            w = 2.0 * np.pi / dur
-            amp = 0.5 * (1.0 - np.cos(w * s))
-            rate = 0.5 * w * np.sin(w * s)
-        else:
-            amp, rate = 1.0, 0.0
-            if rise > 0.0:
-                if s < rise:
-                    amp, rate = s / rise, 1.0 / rise
-                elif s > dur - rise:
-                    amp, rate = (dur - s) / rise, -1.0 / rise
-        for i in range(3):
-            out_v[i] += amp * gusts[g, 4 + i]
-            out_rate[i] += rate * gusts[g, 4 + i]
-
-
-@njit(cache=True)
-def _payload_altitude(x, rpx, rpz):  # pragma: no cover - compiled
-    cph, cth, sth = np.cos(x[PHI]), np.cos(x[THETA]), np.sin(x[THETA])
-    dz = -sth * rpx + cph * cth * rpz  # earth z of the payload relative to C
-    return -(x[Z] + dz)
-
-
-@njit(cache=True, inline="always")
-def _step_one(
-    x,
-    t,
-    dt,
-    ctrl_t,
-    ctrl_v,
-    gusts,
-    wind_h,
-    wind_v,
-    prm,
-    t1,
-    t2,
-    t3,
-    t4,
-    t5,
-    t6,
-    t7,
-    rho,
-    kd,
-    ksum,
-    tmp,
-    wv,
-    wg,
-    wr,
-    rhs,
-):  # pragma: no cover - compiled
-    # One derivative in the loop, inlined once (four inlined copies took LLVM minutes to
-    # compile); its output kd is summed into ksum with RK4's weights as it comes, so no
-    # stage array is chosen per stage. The middle two stages share their time and brakes.
-    h2 = 0.5 * dt
-    for i in range(N_STATE):
-        tmp[i] = x[i]
-        ksum[i] = 0.0
-    bl, br = 0.0, 0.0
-    for stage in range(4):
-        ts = t if stage == 0 else (t + dt if stage == 3 else t + h2)
-        if stage != 2:
-            bl = _table_at(ctrl_t, ctrl_v, 0, ts)
-            br = _table_at(ctrl_t, ctrl_v, 1, ts)
-        _wind(ts, -tmp[Z], gusts, wind_h, wind_v, wv, wg, wr)
-        derivative(tmp, bl, br, wv, wg, wr, prm, t1, t2, t3, t4, t5, t6, t7, rho, kd, rhs)
-        weight = 1.0 if stage == 0 or stage == 3 else 2.0
-        reach = dt if stage == 2 else h2
-        for i in range(N_STATE):
-            ksum[i] += weight * kd[i]
-            tmp[i] = x[i] + reach * kd[i]
-    for i in range(N_STATE):
-        x[i] += dt / 6.0 * ksum[i]
-
-
-@njit(cache=True, inline="always")
-def _advance(
-    j,
-    states,
-    t0,
-    dt,
-    nsteps,
-    every,
-    ctrl_t,
-    ctrl_v,
-    gusts,
-    wind_h,
-    wind_v,
-    prm,
-    t1,
-    t2,
-    t3,
-    t4,
-    t5,
-    t6,
-    t7,
-    rho,
-    rec,
-    status,
-    stopped_at,
-):  # pragma: no cover - compiled
-    """Trajectory j of a batch, `nsteps` steps (run_batch's body)."""
-    if status[j] != RUNNING:
-        return
-    x = states[j].copy()
-    kd = np.empty(N_STATE)
-    ksum = np.empty(N_STATE)
-    tmp = np.empty(N_STATE)
-    wv = np.empty(3)
-    wg = np.empty(3)
-    wr = np.empty(3)
-    rhs = np.empty(6)
-    for i in range(N_STATE):
-        rec[j, 0, i] = x[i]
-    # views taken once: a view made in the loop costs two atomic reference counts a step
-    ct, cv, gj = ctrl_t[j], ctrl_v[j], gusts[j]
-    reach = np.sqrt(prm[P_RPX] ** 2 + prm[P_RPZ] ** 2)  # no part lies lower below C
-    r_slot = 0
-    for s in range(nsteps):
-        t = t0 + s * dt
-        _step_one(
-            x,
-            t,
-            dt,
-            ct,
-            cv,
-            gj,
-            wind_h,
-            wind_v,
-            prm,
-            t1,
-            t2,
-            t3,
-            t4,
-            t5,
-            t6,
-            t7,
-            rho,
-            kd,
-            ksum,
-            tmp,
-            wv,
-            wg,
-            wr,
-            rhs,
-        )
-        bad = False
-        for i in range(N_STATE):
-            if not np.isfinite(x[i]):
-                bad = True
-        code = RUNNING
-        if bad:
-            code = NOT_FINITE
-        elif abs(x[THETA]) > 1.396 or abs(x[PHI]) > 1.396:
-            code = TUMBLING
-        elif -x[Z] - reach < prm[P_GROUND] and (
-            _payload_altitude(x, prm[P_RPX], prm[P_RPZ]) < prm[P_GROUND]
-        ):
-            code = GROUND
-        if (s + 1) % every == 0 or code != RUNNING:
-            r_slot = (s + 1 + every - 1) // every
-            if r_slot < rec.shape[1]:
-                for i in range(N_STATE):
-                    rec[j, r_slot, i] = x[i]
-        if code != RUNNING:
-            status[j] = code
-            stopped_at[j] = t + dt
-            break
-    for i in range(N_STATE):
-        states[j, i] = x[i]
-
-
-@njit(cache=True, parallel=True, error_model="numpy", fastmath=FAST)
-def run_batch(
-    states,
-    t0,
-    dt,
-    nsteps,
-    every,
-    ctrl_t,
-    ctrl_v,
-    gusts,
-    wind_h,
-    wind_v,
-    prm,
-    t1,
-    t2,
-    t3,
-    t4,
-    t5,
-    t6,
-    t7,
-    rho,
-    rec,
-    status,
-    stopped_at,
-):  # pragma: no cover
-    """Advance every running trajectory `nsteps` steps; record every `every` steps into
-    rec[:, 1:] (rec[:, 0] holds the start); stop a trajectory on the ground, on a
-    non-finite state or when it tumbles. Trajectories run in parallel."""
-    for j in prange(states.shape[0]):
-        _advance(
-            j,
-            states,
-            t0,
-            dt,
-            nsteps,
-            every,
-            ctrl_t,
-            ctrl_v,
-            gusts,
-            wind_h,
-            wind_v,
-            prm,
-            t1,
-            t2,
-            t3,
-            t4,
-            t5,
-            t6,
-            t7,
-            rho,
-            rec,
-            status,
-            stopped_at,
-        )
+    out[at] = p + (q * sph + r * cph) * tth
+    out[at + 1] = q * cph - r * sph
+    out[at + 2] = (q * sph + r * cph) / cth
 
 
 # numba keys its cache by this file alone; this keys it by every source of compiled code

@@ -1,17 +1,20 @@
-"""The steady glide as an equilibrium of the 6-DOF equations: the starting state of a run.
+"""The steady glide as an equilibrium of the equations of motion: the starting state of a run.
 
 The trim of §6 (eq 16) is an equilibrium of the rigid-body equations by construction: in a
 steady glide every point of the system sees the same air velocity. The tabulated
 aerodynamics of the 6-DOF differ from the analytical model by interpolation only, so the
-trim is refined by Newton iteration on (V, α, Θ) until the accelerations vanish.
+trim is refined by Newton iteration on (V, α, Θ) until the accelerations vanish. The 9-DOF
+adds the payload's relative pitch θ_r (it hangs where gravity, its drag and the joint's
+spring balance about the confluence point), found the same way from θ_r = 0.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ramair.dynamics.eom import PSI, THETA, U, W, Z
-from ramair.dynamics.model import DynamicsModel
+from ramair.dynamics.eom import S6
+from ramair.dynamics.model import DynamicsModel, TwoBodyModel
+from ramair.dynamics.two_body import S9
 from ramair.errors import AnalysisError
 from ramair.frames import body_to_ned
 from ramair.steady.trim import TrimResult, trim
@@ -21,12 +24,12 @@ def glide_state(
     V: float, alpha: float, pitch: float, altitude: float, heading: float = 0.0
 ) -> np.ndarray:
     """State of a wings-level glide: speed V (m/s), α and body pitch Θ (rad), heading (rad)."""
-    x = np.zeros(12)
-    x[Z] = -altitude
-    x[THETA] = pitch
-    x[PSI] = heading
-    x[U] = V * np.cos(alpha)
-    x[W] = V * np.sin(alpha)
+    x = np.zeros(S6.R + 1)
+    x[S6.Z] = -altitude
+    x[S6.THETA] = pitch
+    x[S6.PSI] = heading
+    x[S6.U] = V * np.cos(alpha)
+    x[S6.W] = V * np.sin(alpha)
     return x
 
 
@@ -47,25 +50,60 @@ def trimmed_state(
         V, a, th = z
         x = glide_state(V, a, th, altitude, heading)
         # add the wind to the ground-relative body velocity (wings level)
-        wb = body_to_ned(0.0, th, heading).T @ w
-        x[U : U + 3] += wb
+        x[S6.U : S6.W + 1] += body_to_ned(0.0, th, heading).T @ w
         return x
 
-    def residual(z):
-        d = model.state_derivative(state(z), brake, brake, wind=w)
-        return np.array([d[U], d[W], d[U + 4]])  # u̇, ẇ, q̇
+    z = _newton(model, state, (S6.U, S6.W, S6.Q), [t.V, t.alpha, t.alpha - t.gamma], brake, w)
+    return state(z), t
 
-    z = np.array([t.V, t.alpha, t.alpha - t.gamma])
-    for _ in range(20):
+
+def two_body_state(
+    model: TwoBodyModel,
+    brake: float = 0.0,
+    altitude: float = 0.0,
+    heading: float = 0.0,
+    wind: np.ndarray | None = None,
+) -> tuple[np.ndarray, TrimResult]:
+    """The equilibrium glide of the 9-DOF `model` (arguments as `trimmed_state`'s): the
+    canopy's (V, α, Θ) and the payload's relative pitch θ_r with the accelerations zero.
+    Returns the state and the §6 trim it started from."""
+    t = trim(model.system, brake, altitude, aero=model.aero)
+    w = np.zeros(3) if wind is None else np.asarray(wind, dtype=float)
+
+    def state(z):
+        V, a, th, rel = z
+        x = np.zeros(model.state_layout.size)
+        x[: S6.R + 1] = glide_state(V, a, th, altitude, heading)
+        x[S9.U : S9.W + 1] += body_to_ned(0.0, th, heading).T @ w
+        x[S9.THETA_R] = rel
+        return x
+
+    z0 = [t.V, t.alpha, t.alpha - t.gamma, 0.0]
+    z = _newton(model, state, (S9.U, S9.W, S9.Q, S9.Q_P), z0, brake, w)
+    return state(z), t
+
+
+def _newton(model, state, rows, z0, brake, wind) -> np.ndarray:
+    """The unknowns z (first three V, α, Θ; then others, all angles) that zero the
+    derivative's `rows` at state(z), by Newton's method from z0."""
+    rows = list(rows)
+
+    def residual(z):
+        return model.state_derivative(state(z), brake, brake, wind=wind)[rows]
+
+    z = np.array(z0, dtype=float)
+    steps = (1e-6,) + (1e-7,) * (len(z) - 1)
+    for _ in range(30):
         r = residual(z)
         if np.max(np.abs(r)) < 1e-10:
-            break
-        J = np.empty((3, 3))
-        for k, h in enumerate((1e-6, 1e-7, 1e-7)):
-            dz = np.zeros(3)
+            return z
+        J = np.empty((len(z), len(z)))
+        for k, h in enumerate(steps):
+            dz = np.zeros(len(z))
             dz[k] = h
             J[:, k] = (residual(z + dz) - residual(z - dz)) / (2 * h)
         z = z - np.linalg.solve(J, r)
-    else:
-        raise AnalysisError("the 6-DOF equilibrium glide did not converge from the §6 trim")
-    return state(z), t
+    raise AnalysisError(
+        f"the {model.name} equilibrium glide did not converge from the §6 trim "
+        f"(largest acceleration left {np.max(np.abs(residual(z))):.3g})"
+    )

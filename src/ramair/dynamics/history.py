@@ -7,7 +7,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ramair.dynamics.eom import PHI, PSI, THETA, P, Q, R, U, W, X, Z
+from ramair.dynamics.eom import S6
 from ramair.dynamics.integrate import TimeHistory
 from ramair.frames import body_to_ned
 from ramair.quantities import Quantity, quantity
@@ -32,33 +32,35 @@ COLUMNS = (
     "canopy_h",
     "V",
 )
+#: The 9-DOF's columns beside them: the payload's angles to the canopy.
+TWO_BODY_COLUMNS = ("phi_r_deg", "theta_r_deg", "psi_r_deg")
 
 
 def canopy_velocity_ned(states: np.ndarray) -> np.ndarray:
-    """(n, 3) earth-axis (NED) velocity of the canopy quarter chord, m/s, of states (n, 12)."""
-    rot = body_to_ned(states[:, PHI], states[:, THETA], states[:, PSI])
-    return np.einsum("nij,nj->ni", rot, states[:, U : W + 1])
+    """(n, 3) earth-axis (NED) velocity of the canopy quarter chord, m/s, of states (n, …)
+    of any model."""
+    rot = body_to_ned(states[:, S6.PHI], states[:, S6.THETA], states[:, S6.PSI])
+    return np.einsum("nij,nj->ni", rot, states[:, S6.U : S6.W + 1])
 
 
 def columns(history: TimeHistory, k: int = 0) -> dict[str, np.ndarray]:
     """The standard time-history columns of trajectory `k` (SI, angles in degrees; the
-    payload's position and speeds: u horizontal, w vertical positive down)."""
+    payload's position and speeds: u horizontal, w vertical positive down; the 9-DOF's
+    also its payload's angles to the canopy, TWO_BODY_COLUMNS)."""
     s = history.states[k]
     mu = history.model.system.rigging.angle
-    r_p = history.model.payload_offset
-    rot = body_to_ned(s[:, PHI], s[:, THETA], s[:, PSI])
-    v_body = s[:, U : W + 1]
+    r_p, v_payload = history.model.payload_body(s)
+    rot = body_to_ned(s[:, S6.PHI], s[:, S6.THETA], s[:, S6.PSI])
+    v_body = s[:, S6.U : S6.W + 1]
     # air-relative velocity of the canopy, body axes (α and γ are through the air)
     v_air = v_body - np.einsum("nji,nj->ni", rot, history.wind[k])
     va_ned = np.einsum("nij,nj->ni", rot, v_air)
-    omega = s[:, P : R + 1]
-    v_payload = v_body + np.cross(omega, r_p)
     vn_c = canopy_velocity_ned(s)
     vn_p = np.einsum("nij,nj->ni", rot, v_payload)
-    pos_p = s[:, X : Z + 1] + np.einsum("nij,j->ni", rot, r_p)
+    pos_p = s[:, S6.X : S6.Z + 1] + np.einsum("nij,nj->ni", rot, r_p)
     alpha = np.arctan2(v_air[:, 2], v_air[:, 0])
     u_c = np.hypot(vn_c[:, 0], vn_c[:, 1])
-    return {
+    out = {
         "t": history.t,
         "x": pos_p[:, 0],
         "y": pos_p[:, 1],
@@ -66,18 +68,24 @@ def columns(history: TimeHistory, k: int = 0) -> dict[str, np.ndarray]:
         "u": np.hypot(vn_p[:, 0], vn_p[:, 1]),
         "w": vn_p[:, 2],
         "alpha_deg": np.degrees(alpha),
-        "theta_deg": np.degrees(s[:, THETA] + mu),
+        "theta_deg": np.degrees(s[:, S6.THETA] + mu),
         "gamma_deg": np.degrees(np.arctan2(va_ned[:, 2], np.hypot(va_ned[:, 0], va_ned[:, 1]))),
         "brake_left_deg": np.degrees(history.brakes[k, :, 0]),
         "brake_right_deg": np.degrees(history.brakes[k, :, 1]),
-        "psi_deg": np.degrees(s[:, PSI]),
-        "phi_deg": np.degrees(s[:, PHI]),
-        "r_deg_s": np.degrees(s[:, Q + 1]),
+        "psi_deg": np.degrees(s[:, S6.PSI]),
+        "phi_deg": np.degrees(s[:, S6.PHI]),
+        "r_deg_s": np.degrees(s[:, S6.R]),
         "canopy_u": u_c,
         "canopy_w": vn_c[:, 2],
-        "canopy_h": -s[:, Z],
+        "canopy_h": -s[:, S6.Z],
         "V": np.linalg.norm(v_air, axis=1),
     }
+    layout = history.model.state_layout
+    for name in TWO_BODY_COLUMNS:
+        slot = name.removesuffix("_deg").upper()
+        if slot in layout.index.__members__:
+            out[name] = np.degrees(s[:, layout.index[slot]])
+    return out
 
 
 @dataclass(frozen=True)

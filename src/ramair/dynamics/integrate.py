@@ -1,4 +1,5 @@
-"""Batched fixed-step integration: N trajectories advance together (state arrays N × 12).
+"""Batched fixed-step integration: N trajectories of any dynamics model advance together
+(state arrays N × the model's state size: 12 for the 6-DOF, 18 for the 9-DOF).
 
 Classical fourth-order Runge–Kutta with a fixed step: the motions of interest have periods
 of seconds (phugoid, pendulum, Dutch roll) and the fastest, the roll subsidence, decays over
@@ -22,16 +23,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ramair.dynamics.eom import (
-    GROUND,
-    N_STATE,
-    NOT_FINITE,
-    RUNNING,
-    TUMBLING,
-    run_batch,
-)
+from ramair.dynamics.eom import S6
 from ramair.dynamics.inputs import ControlSchedule
-from ramair.dynamics.model import DynamicsModel
+from ramair.dynamics.protocol import Dynamics
+from ramair.dynamics.stepping import GROUND, NOT_FINITE, RUNNING, TUMBLING, run_batch
 from ramair.errors import InputError
 from ramair.wind import Gust, WindProfile, gust_table
 
@@ -49,7 +44,8 @@ STATUS_TEXT = {
 
 @dataclass(frozen=True)
 class TimeHistory:
-    """Recorded states of N trajectories: t (n,), states (N, n, 12); status per trajectory
+    """Recorded states of N trajectories: t (n,), states (N, n, the model's state size);
+    status per trajectory
     with the time it stopped (NaN if it ran to the end); the brakes and the air velocity at
     the canopy (NED, m/s) at each record."""
 
@@ -58,7 +54,7 @@ class TimeHistory:
     brakes: np.ndarray  # (N, n, 2) rad
     status: np.ndarray
     stopped_at: np.ndarray
-    model: DynamicsModel
+    model: Dynamics
     wind: np.ndarray  # (N, n, 3) m/s NED
 
     @property
@@ -120,7 +116,7 @@ def _threads(count: int | None):
 
 
 def simulate(
-    model: DynamicsModel,
+    model: Dynamics,
     initial: np.ndarray,
     duration: float,
     dt: float = 0.02,
@@ -131,7 +127,8 @@ def simulate(
     controller: Callable[[float, np.ndarray], np.ndarray] | None = None,
     control_period: float = 0.2,
 ) -> TimeHistory:
-    """Integrate N trajectories from `initial` (N × 12 or 12) for `duration` s at step `dt` s.
+    """Integrate N trajectories of `model` (the 6-DOF or the 9-DOF) from `initial` (N × the
+    model's state size, or one state) for `duration` s at step `dt` s.
 
     controls: one brake schedule for all, or one per trajectory; or `controller(t, states)`
     returning (N, 2) left/right deflections (rad), called every `control_period` s with the
@@ -139,8 +136,9 @@ def simulate(
     per trajectory. wind: steady profile (default calm). record_every: steps between records.
     """
     x = np.array(initial, dtype=float, ndmin=2)
-    if x.shape[1] != N_STATE:
-        raise InputError("initial", x.shape, f"must be N × {N_STATE} states")
+    size = model.state_layout.size
+    if x.shape[1] != size:
+        raise InputError("initial", x.shape, f"must be N × {size} states of the {model.name}")
     if not dt > 0:
         raise InputError("dt", dt, "must be > 0 s")
     if not duration > 0:
@@ -157,10 +155,11 @@ def simulate(
     stopped = np.full(n, np.nan)
 
     def advance(t0, steps, ctrl_t, ctrl_v, nrec):
-        """Run the compiled batch `steps` steps from t0; returns its records (n, nrec, 12)."""
-        rec = np.full((n, nrec, N_STATE), np.nan)
+        """Run the compiled batch `steps` steps from t0; returns its records (n, nrec, size)."""
+        rec = np.full((n, nrec, size), np.nan)
         with _threads(1 if n < PARALLEL_FROM else None):
             run_batch(
+                model.kind,
                 x,
                 t0,
                 dt,
@@ -172,7 +171,7 @@ def simulate(
                 wind_h,
                 wind_v,
                 model.params,
-                *model.tables,
+                model.tables,
                 rec,
                 status,
                 stopped,
@@ -218,7 +217,7 @@ def simulate(
         good = np.flatnonzero(np.all(np.isfinite(row), axis=1))
         if good.size and good[-1] < row.shape[0] - 1:
             row[good[-1] + 1 :] = row[good[-1]]
-    air = wind.at(-rec[:, :, 2])
+    air = wind.at(-rec[:, :, S6.Z])
     for j in range(n):
         for g in _gust_list(gusts, j):
             air[j] += g.at(t)

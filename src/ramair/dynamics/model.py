@@ -1,9 +1,12 @@
-"""The dynamics model of a system: parameters and aerodynamic tables for the compiled
-equations of motion (`ramair.dynamics.eom`), built from any system and its AeroModel."""
+"""The dynamics models of a system — the rigid 6-DOF (`DynamicsModel`) and the two-body
+9-DOF (`TwoBodyModel`) — behind one protocol (`ramair.dynamics.protocol`): parameters and
+aerodynamic tables for their compiled equations of motion (`eom`, `two_body`), built from
+any system and its AeroModel."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import ClassVar
 
 import numpy as np
 
@@ -12,48 +15,23 @@ from ramair.aero.model import AeroModel
 from ramair.aero.table import system_aero
 from ramair.dynamics.apparent_mass import ApparentMass, apparent_mass, barrows_apparent_mass
 from ramair.dynamics.eom import (
-    N_PARAM,
-    N_STATE,
-    P_ALPHA0,
-    P_AM,
-    P_ARM,
-    P_B,
-    P_C,
-    P_CLB,
-    P_CLP,
-    P_CLQ,
-    P_CLR,
-    P_CMQ,
-    P_CNB,
-    P_CNR_F,
-    P_CYB,
-    P_DALPHA,
-    P_DBRAKE,
-    P_DH,
-    P_G,
-    P_GROUND,
-    P_H0,
-    P_IAIRX,
-    P_IAIRY,
-    P_IAIRZ,
-    P_ICX,
-    P_ICY,
-    P_ICZ,
-    P_IXZ,
-    P_MAIR,
-    P_MC,
-    P_MINV_B,
-    P_MINV_L,
-    P_MP,
-    P_NALPHA,
-    P_NBRAKE,
-    P_NH,
-    P_PAYLOAD_FIXED,
-    P_RHO_REF,
-    P_RPX,
-    P_RPZ,
-    P_S,
+    P6,
+    PA,
+    RIGID_PARAMS,
+    RIGID_STATE,
+    S6,
+    AeroTables,
     derivative,
+)
+from ramair.dynamics.layout import Layout
+from ramair.dynamics.stepping import RIGID, TWO_BODY
+from ramair.dynamics.two_body import (
+    P9,
+    S9,
+    TWO_BODY_PARAMS,
+    TWO_BODY_STATE,
+    WORK,
+    two_body_derivative,
 )
 from ramair.environment import Environment
 from ramair.errors import AnalysisError, InputError
@@ -138,9 +116,96 @@ def apparent_mass_matrix(system: System, density: float, model: str) -> np.ndarr
     raise InputError("apparent_masses", model, f"must be one of {', '.join(APPARENT_MASS_MODELS)}")
 
 
+@dataclass(frozen=True)
+class Tabulated:
+    """What every model builds alike: the AeroModel tabulated for the compiled kernels, the
+    apparent and enclosed masses at the reference density, and the parameters they fill
+    (AERO_PARAMS) in a vector of the model's layout."""
+
+    params: np.ndarray
+    tables: AeroTables
+    aero: AeroModel
+    added: ApparentMass
+    lateral: LateralDerivatives
+    apparent_matrix: np.ndarray
+
+    @classmethod
+    def build(
+        cls,
+        layout: Layout,
+        system: System,
+        altitude: float,
+        lateral: LateralDerivatives | None,
+        environment: Environment | None,
+        apparent_masses: str,
+        aero: AeroModel | None,
+    ) -> Tabulated:
+        env = environment or Environment()
+        if not system.payload.mass > 0:
+            raise InputError(
+                "payload.mass", system.payload.mass, "the dynamics need a payload mass > 0 kg"
+            )
+        aero = system_aero(system) if aero is None else aero
+        if aero.coefficients(0.0).canopy.Cm is None:
+            raise InputError(
+                "canopy.cm0",
+                None,
+                "the dynamics need the canopy's pitching moment: give canopy.cm0, "
+                "canopy.section or canopy.table",
+            )
+        lateral = lateral or LateralDerivatives.defaults(aero)
+        rho_ref = float(env.density(altitude))
+        added = apparent_mass(system, rho_ref)
+        apparent_matrix = apparent_mass_matrix(system, rho_ref, apparent_masses)
+        a0, da, na = ALPHA_TABLE
+        alpha = a0 + da * np.arange(na)
+        nb = round(system.brakes.max / BRAKE_STEP) + 1
+        brakes = np.linspace(0.0, system.brakes.max, nb)
+        grid = aero.coefficients(alpha[:, None], brakes[None, :])
+        flat = aero.coefficients(alpha, 0.0)
+        R, mu = system.line_length, system.rigging.angle
+        prm = layout.zeros()
+        prm[PA.S], prm[PA.B], prm[PA.C], prm[PA.G] = (
+            system.canopy.area,
+            system.canopy.span,
+            system.canopy.chord,
+            G0,
+        )
+        prm[PA.RPX], prm[PA.RPZ] = R * np.sin(mu), R * np.cos(mu)
+        prm[PA.REACH] = R + system.payload_size  # no part hangs lower below C
+        prm[PA.AM : PA.AM + 36] = apparent_matrix.ravel()
+        prm[PA.RHO_REF] = rho_ref
+        prm[PA.CYB], prm[PA.CLB], prm[PA.CLP] = lateral.cy_beta, lateral.cl_beta, lateral.cl_p
+        prm[PA.CLR], prm[PA.CNB], prm[PA.CNR_F] = lateral.cl_r, lateral.cn_beta, lateral.cn_r
+        prm[PA.CMQ], prm[PA.ARM] = lateral.cm_q, lateral.control_arm
+        prm[PA.CLQ] = lateral.cl_q
+        prm[PA.ALPHA0], prm[PA.DALPHA], prm[PA.NALPHA] = a0, da, na
+        prm[PA.DBRAKE], prm[PA.NBRAKE] = brakes[1] - brakes[0] if nb > 1 else 1.0, nb
+        h0, dh, nh = RHO_TABLE
+        prm[PA.H0], prm[PA.DH], prm[PA.NH] = h0, dh, nh
+        prm[PA.GROUND] = env.ground
+        tables = AeroTables(
+            canopy_cl=np.ascontiguousarray(grid.canopy.CL, dtype=float),
+            canopy_cd=np.ascontiguousarray(grid.canopy.CD, dtype=float),
+            canopy_cm=np.ascontiguousarray(grid.canopy.Cm, dtype=float),
+            lines_cl=np.ascontiguousarray(flat.lines.CL, dtype=float),
+            lines_cd=np.ascontiguousarray(flat.lines.CD, dtype=float),
+            payload_cl=np.ascontiguousarray(np.broadcast_to(flat.payload.CL, alpha.shape), float),
+            payload_cd=np.ascontiguousarray(np.broadcast_to(flat.payload.CD, alpha.shape), float),
+            rho=np.asarray(env.density(h0 + dh * np.arange(nh)), dtype=float),
+        )
+        return cls(prm, tables, aero, added, lateral, apparent_matrix)
+
+    def fabric_inertia(self, system: System) -> tuple[float, float, float]:
+        """The canopy fabric's inertia about C, kg·m²: a plate b × c × t."""
+        m_c, b, c = system.canopy.mass, system.canopy.span, system.canopy.chord
+        t = self.added.thickness
+        return (m_c * (b * b + t * t) / 12, m_c * (c * c + t * t) / 12, m_c * (b * b + c * c) / 12)
+
+
 @dataclass(frozen=True, eq=False)
-class DynamicsModel:
-    """Everything the compiled equations of motion need, for one system."""
+class _Model:
+    """The fields and methods both models share (see `ramair.dynamics.protocol`)."""
 
     system: System
     params: np.ndarray
@@ -161,16 +226,102 @@ class DynamicsModel:
     #: reference density (`added` holds Lissaman & Brown's terms and the enclosed air).
     apparent_matrix: np.ndarray | None = field(default=None, repr=False)
 
+    def _payload_fixed(self, prm: np.ndarray) -> None:
+        fixed = np.ptp(self.payload_cl) == 0.0 and np.ptp(self.payload_cd) == 0.0
+        prm[PA.PAYLOAD_FIXED] = float(fixed)
+
+    @classmethod
+    def _fields(cls, system, built: Tabulated, altitude, apparent_masses) -> dict:
+        t = built.tables
+        return dict(
+            system=system,
+            params=built.params,
+            canopy_cl=t.canopy_cl,
+            canopy_cd=t.canopy_cd,
+            canopy_cm=t.canopy_cm,
+            lines_cl=t.lines_cl,
+            lines_cd=t.lines_cd,
+            payload_cl=t.payload_cl,
+            payload_cd=t.payload_cd,
+            rho_table=t.rho,
+            aero=built.aero,
+            added=built.added,
+            lateral=built.lateral,
+            reference_altitude=float(altitude),
+            apparent_masses=apparent_masses,
+            apparent_matrix=built.apparent_matrix,
+        )
+
+    @property
+    def tables(self) -> AeroTables:
+        """The arrays the compiled kernel takes after the parameters."""
+        return AeroTables(
+            self.canopy_cl,
+            self.canopy_cd,
+            self.canopy_cm,
+            self.lines_cl,
+            self.lines_cd,
+            self.payload_cl,
+            self.payload_cd,
+            self.rho_table,
+        )
+
+    @property
+    def payload_offset(self) -> np.ndarray:
+        """The rigged payload position relative to the canopy quarter chord, body axes (m)."""
+        return np.array([self.params[PA.RPX], 0.0, self.params[PA.RPZ]])
+
+    def state_derivative(
+        self,
+        state: np.ndarray,
+        brake_left: float = 0.0,
+        brake_right: float = 0.0,
+        wind: np.ndarray | None = None,
+        wind_rate: np.ndarray | None = None,
+        wind_gradient: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """The state derivative of one state (for linearisation and tests). wind: air
+        velocity (m/s, NED); wind_rate: its rate at a fixed point (m/s²); wind_gradient:
+        its gradient with altitude (1/s)."""
+        out = np.empty(self.state_layout.size)
+
+        def vec(a):
+            return np.zeros(3) if a is None else np.asarray(a, dtype=float)
+
+        kernel = derivative if self.kind == RIGID else two_body_derivative
+        kernel(
+            np.asarray(state, dtype=float),
+            float(brake_left),
+            float(brake_right),
+            vec(wind),
+            vec(wind_gradient),
+            vec(wind_rate),
+            self.params,
+            self.tables,
+            out,
+            np.empty(WORK),
+        )
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class DynamicsModel(_Model):
+    """The rigid 6-DOF: canopy, lines and payload as one body (eom.py)."""
+
+    name: ClassVar[str] = "6dof"
+    kind: ClassVar[int] = RIGID
+    state_layout: ClassVar[Layout] = RIGID_STATE
+    param_layout: ClassVar[Layout] = RIGID_PARAMS
+
     def __post_init__(self) -> None:
         # Derived parameters follow what they are made of, also when a copy of the model is
         # given changed parameters or tables (dataclasses.replace): the mass matrix's
         # closed-form inverse, and whether the payload's coefficients vary with its angle.
         prm = np.array(self.params, dtype=float)
-        fixed = np.ptp(self.payload_cl) == 0.0 and np.ptp(self.payload_cd) == 0.0
-        prm[P_PAYLOAD_FIXED] = float(fixed)
+        self._payload_fixed(prm)
         B, lam = mass_matrix_inverse(prm)
-        prm[P_MINV_B : P_MINV_B + 36] = B.ravel()
-        prm[P_MINV_L : P_MINV_L + 6] = lam
+        prm[P6.MINV_B : P6.MINV_B + 36] = B.ravel()
+        prm[P6.MINV_L : P6.MINV_L + 6] = lam
         object.__setattr__(self, "params", prm)
 
     @classmethod
@@ -188,138 +339,234 @@ class DynamicsModel:
         environment: its atmosphere gives the density and its ground stops a run (default
         ISA, ground at sea level); its wind is given to `simulate` as a profile. aero: the
         AeroModel to fly (default the system's own); apparent_masses: APPARENT_MASS_MODELS."""
-        env = environment or Environment()
-        if not system.payload.mass > 0:
-            raise InputError(
-                "payload.mass", system.payload.mass, "the dynamics need a payload mass > 0 kg"
-            )
-        aero = system_aero(system) if aero is None else aero
-        if aero.coefficients(0.0).canopy.Cm is None:
-            raise InputError(
-                "canopy.cm0",
-                None,
-                "the dynamics need the canopy's pitching moment: give canopy.cm0, "
-                "canopy.section or canopy.table",
-            )
-        if not system.payload.mass > 0:
-            raise InputError("payload.mass", system.payload.mass, "must be > 0 for the dynamics")
-        lateral = lateral or LateralDerivatives.defaults(aero)
-        rho_ref = float(env.density(altitude))
-        added = apparent_mass(system, rho_ref)
-        apparent_matrix = apparent_mass_matrix(system, rho_ref, apparent_masses)
-        a0, da, na = ALPHA_TABLE
-        alpha = a0 + da * np.arange(na)
-        nb = round(system.brakes.max / BRAKE_STEP) + 1
-        brakes = np.linspace(0.0, system.brakes.max, nb)
-        grid = aero.coefficients(alpha[:, None], brakes[None, :])
-        flat = aero.coefficients(alpha, 0.0)
-        R, mu = system.line_length, system.rigging.angle
+        built = Tabulated.build(
+            RIGID_PARAMS, system, altitude, lateral, environment, apparent_masses, aero
+        )
+        prm, added = built.params, built.added
         m_p, m_c = system.payload.mass, system.canopy.mass
-        rpx, rpz = R * np.sin(mu), R * np.cos(mu)
-        b, c, t = system.canopy.span, system.canopy.chord, added.thickness
-        fabric = (
-            m_c * (b * b + t * t) / 12,
-            m_c * (c * c + t * t) / 12,
-            m_c * (b * b + c * c) / 12,
+        rpx, rpz = prm[PA.RPX], prm[PA.RPZ]
+        fabric = built.fabric_inertia(system)
+        prm[P6.MP], prm[P6.MC], prm[P6.MAIR] = m_p, m_c, added.enclosed_mass
+        prm[P6.ICX] = m_p * rpz**2 + fabric[0]
+        prm[P6.ICY] = m_p * (rpx**2 + rpz**2) + fabric[1]
+        prm[P6.ICZ] = m_p * rpx**2 + fabric[2]
+        prm[P6.IXZ] = m_p * rpx * rpz
+        prm[P6.IAIRX], prm[P6.IAIRY], prm[P6.IAIRZ] = added.enclosed_inertia
+        return cls(**cls._fields(system, built, altitude, apparent_masses))
+
+    def payload_body(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Position (m) of the payload's centre from C and its velocity (m/s), canopy body
+        axes, of states (n, 12)."""
+        r_p = np.broadcast_to(self.payload_offset, (states.shape[0], 3))
+        v = states[:, S6.U : S6.W + 1] + np.cross(states[:, S6.P : S6.R + 1], r_p)
+        return np.array(r_p), v
+
+    def equilibrium(self, brake=0.0, altitude=0.0, heading=0.0, wind=None):
+        """The steady glide of the 6-DOF: (state, the §6 trim it was refined from)."""
+        from ramair.dynamics.equilibrium import trimmed_state
+
+        return trimmed_state(self, brake, altitude, heading, wind)
+
+
+#: The joint's default damping, a fraction of each relative axis' critical damping.
+JOINT_DAMPING_RATIO = 0.1
+
+
+@dataclass(frozen=True)
+class JointProperties:
+    """The 9-DOF's joint and payload body as flown: the payload's inertia about its centre
+    (kg·m², payload axes, a cube of side `payload_size` m), the confluence point's height
+    above the payload's centre (m), and the stiffness (N·m/rad) and damping (N·m·s/rad)
+    about the relative roll, pitch and yaw (docs/dynamics.md)."""
+
+    payload_size: float
+    payload_inertia: tuple[float, float, float]
+    confluence_height: float
+    stiffness: tuple[float, float, float]
+    damping: tuple[float, float, float]
+
+    @classmethod
+    def of(cls, system: System) -> JointProperties:
+        """The joint of `system`: its [joint] table, with each value left out estimated.
+
+        Pitch: the risers hinge fore and aft, so no spring (gravity on the payload below J
+        restores it). Yaw: a twist of the two risers, spread s over their length l, lifts
+        the payload like a bifilar pendulum, k = m g s²/(4 l). Roll: the line fan, spread
+        over the span b at the canopy and s at the risers over the line length R, resists
+        like a bifilar of those spreads, k = m g s b/(4 R). Damping: JOINT_DAMPING_RATIO of
+        each axis' critical damping with its spring, gravity's m g d for roll and pitch,
+        and the payload's inertia about J.
+        """
+        j = system.joint
+        m, g = system.payload.mass, G0
+        a = system.payload_size
+        d = system.confluence_height
+        s = j.riser_spread if j.riser_spread is not None else a
+        inertia = (m * a * a / 6.0,) * 3
+        estimated = (
+            m * g * s * system.canopy.span / (4.0 * system.line_length),
+            0.0,
+            m * g * s * s / (4.0 * j.riser_length),
         )
-        prm = np.zeros(N_PARAM)
-        prm[P_S], prm[P_B], prm[P_C], prm[P_G] = system.canopy.area, b, c, G0
-        prm[P_RPX], prm[P_RPZ] = rpx, rpz
-        prm[P_MP], prm[P_MC], prm[P_MAIR] = m_p, m_c, added.enclosed_mass
-        prm[P_ICX] = m_p * rpz**2 + fabric[0]
-        prm[P_ICY] = m_p * (rpx**2 + rpz**2) + fabric[1]
-        prm[P_ICZ] = m_p * rpx**2 + fabric[2]
-        prm[P_IXZ] = m_p * rpx * rpz
-        prm[P_IAIRX], prm[P_IAIRY], prm[P_IAIRZ] = added.enclosed_inertia
-        prm[P_AM : P_AM + 36] = apparent_matrix.ravel()
-        prm[P_RHO_REF] = rho_ref
-        prm[P_CYB], prm[P_CLB], prm[P_CLP] = lateral.cy_beta, lateral.cl_beta, lateral.cl_p
-        prm[P_CLR], prm[P_CNB], prm[P_CNR_F] = lateral.cl_r, lateral.cn_beta, lateral.cn_r
-        prm[P_CMQ], prm[P_ARM] = lateral.cm_q, lateral.control_arm
-        prm[P_CLQ] = lateral.cl_q
-        prm[P_ALPHA0], prm[P_DALPHA], prm[P_NALPHA] = a0, da, na
-        prm[P_DBRAKE], prm[P_NBRAKE] = brakes[1] - brakes[0] if nb > 1 else 1.0, nb
-        h0, dh, nh = RHO_TABLE
-        prm[P_H0], prm[P_DH], prm[P_NH] = h0, dh, nh
-        rho_table = np.asarray(env.density(h0 + dh * np.arange(nh)), dtype=float)
-        prm[P_GROUND] = env.ground
-        return cls(
-            system=system,
-            params=prm,
-            canopy_cl=np.ascontiguousarray(grid.canopy.CL, dtype=float),
-            canopy_cd=np.ascontiguousarray(grid.canopy.CD, dtype=float),
-            canopy_cm=np.ascontiguousarray(grid.canopy.Cm, dtype=float),
-            lines_cl=np.ascontiguousarray(flat.lines.CL, dtype=float),
-            lines_cd=np.ascontiguousarray(flat.lines.CD, dtype=float),
-            payload_cl=np.ascontiguousarray(np.broadcast_to(flat.payload.CL, alpha.shape), float),
-            payload_cd=np.ascontiguousarray(np.broadcast_to(flat.payload.CD, alpha.shape), float),
-            rho_table=rho_table,
-            aero=aero,
-            added=added,
-            lateral=lateral,
-            reference_altitude=float(altitude),
-            apparent_masses=apparent_masses,
-            apparent_matrix=apparent_matrix,
+        given = (j.roll_stiffness, j.pitch_stiffness, j.yaw_stiffness)
+        k = tuple(e if v is None else float(v) for e, v in zip(estimated, given, strict=True))
+        about_j = (inertia[0] + m * d * d, inertia[1] + m * d * d, inertia[2])
+        gravity = (m * g * d, m * g * d, 0.0)
+        critical = tuple(
+            2.0 * JOINT_DAMPING_RATIO * np.sqrt((ki + gi) * ii)
+            for ki, gi, ii in zip(k, gravity, about_j, strict=True)
         )
+        given = (j.roll_damping, j.pitch_damping, j.yaw_damping)
+        c = tuple(float(e) if v is None else float(v) for e, v in zip(critical, given, strict=True))
+        return cls(a, inertia, d, k, c)
 
-    @property
-    def tables(self) -> tuple:
-        """The arrays the compiled kernel takes after the parameters, in order."""
-        return (
-            self.canopy_cl,
-            self.canopy_cd,
-            self.canopy_cm,
-            self.lines_cl,
-            self.lines_cd,
-            self.payload_cl,
-            self.payload_cd,
-            self.rho_table,
+    def to_dict(self) -> dict:
+        return {
+            "payload_size_m": self.payload_size,
+            "payload_inertia_kg_m2": list(self.payload_inertia),
+            "confluence_height_m": self.confluence_height,
+            "stiffness_N_m_per_rad": list(self.stiffness),
+            "damping_N_m_s_per_rad": list(self.damping),
+        }
+
+
+def _skew(r: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+@dataclass(frozen=True, eq=False)
+class TwoBodyModel(_Model):
+    """The two-body 9-DOF: the canopy with its lines, and the payload, joined at the riser
+    confluence point by a spherical joint with torsional springs and dampers (two_body.py).
+    With a stiff joint it is the 6-DOF with the payload's own inertia added."""
+
+    name: ClassVar[str] = "9dof"
+    kind: ClassVar[int] = TWO_BODY
+    state_layout: ClassVar[Layout] = TWO_BODY_STATE
+    param_layout: ClassVar[Layout] = TWO_BODY_PARAMS
+    joint: JointProperties | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        prm = np.array(self.params, dtype=float)
+        self._payload_fixed(prm)
+        object.__setattr__(self, "params", prm)
+
+    @classmethod
+    def from_system(
+        cls,
+        system: System,
+        altitude: float = 0.0,
+        lateral: LateralDerivatives | None = None,
+        environment: Environment | None = None,
+        apparent_masses: str = DEFAULT_APPARENT_MASSES,
+        aero: AeroModel | None = None,
+        joint: JointProperties | None = None,
+    ) -> TwoBodyModel:
+        """The 9-DOF of `system` (arguments as `DynamicsModel.from_system`); joint: the
+        joint and payload body to fly (default `JointProperties.of(system)`)."""
+        built = Tabulated.build(
+            TWO_BODY_PARAMS, system, altitude, lateral, environment, apparent_masses, aero
         )
-
-    @property
-    def payload_offset(self) -> np.ndarray:
-        """Payload position relative to the canopy quarter chord, body axes (m)."""
-        return np.array([self.params[P_RPX], 0.0, self.params[P_RPZ]])
-
-    def state_derivative(
-        self,
-        state: np.ndarray,
-        brake_left: float = 0.0,
-        brake_right: float = 0.0,
-        wind: np.ndarray | None = None,
-        wind_rate: np.ndarray | None = None,
-        wind_gradient: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """The state derivative of one state (for linearisation and tests). wind: air
-        velocity (m/s, NED); wind_rate: its rate at a fixed point (m/s²); wind_gradient:
-        its gradient with altitude (1/s)."""
-        out = np.empty(N_STATE)
-
-        def vec(a):
-            return np.zeros(3) if a is None else np.asarray(a, dtype=float)
-
-        derivative(
-            np.asarray(state, dtype=float),
-            float(brake_left),
-            float(brake_right),
-            vec(wind),
-            vec(wind_gradient),
-            vec(wind_rate),
-            self.params,
-            *self.tables,
-            out,
-            np.empty(6),
+        joint = joint or JointProperties.of(system)
+        if not joint.confluence_height <= 0.5 * system.line_length:
+            raise InputError(
+                "joint.riser_length",
+                system.joint.riser_length,
+                f"puts the confluence {joint.confluence_height:.2f} m above the payload's "
+                f"centre: the 9-DOF needs at most half the line length, "
+                f"{0.5 * system.line_length:.2f} m",
+            )
+        prm, added = built.params, built.added
+        m_p, m_c = system.payload.mass, system.canopy.mass
+        R, mu = system.line_length, system.rigging.angle
+        d = joint.confluence_height
+        fabric = built.fabric_inertia(system)
+        prm[P9.MP], prm[P9.MC], prm[P9.MAIR] = m_p, m_c, added.enclosed_mass
+        prm[P9.ICX], prm[P9.ICY], prm[P9.ICZ] = fabric
+        prm[P9.IAIRX], prm[P9.IAIRY], prm[P9.IAIRZ] = added.enclosed_inertia
+        pull = payload_pull(system, built.aero, altitude, environment)
+        r_jp = d * pull
+        r_cj = R * np.array([np.sin(mu), 0.0, np.cos(mu)]) - r_jp
+        prm[P9.JX], prm[P9.JZ] = r_cj[0], r_cj[2]
+        prm[P9.DX], prm[P9.DZ] = r_jp[0], r_jp[2]
+        prm[P9.IPX], prm[P9.IPY], prm[P9.IPZ] = joint.payload_inertia
+        about_j = np.diag(joint.payload_inertia) + m_p * (
+            r_jp @ r_jp * np.eye(3) - np.outer(r_jp, r_jp)
         )
-        return out
+        prm[P9.IJ : P9.IJ + 9] = about_j.ravel()
+        prm[P9.K_ROLL], prm[P9.K_PITCH], prm[P9.K_YAW] = joint.stiffness
+        prm[P9.C_ROLL], prm[P9.C_PITCH], prm[P9.C_YAW] = joint.damping
+        canopy = canopy_mass_matrix(prm, built.apparent_matrix, fabric, added, 1.0)
+        rho_part = canopy_mass_matrix(prm, built.apparent_matrix, fabric, added, 2.0) - canopy
+        jc = np.hstack([np.eye(3), -_skew(r_cj)])
+        prm[P9.ACC1 : P9.ACC1 + 36] = (canopy + m_p * jc.T @ jc).ravel()
+        prm[P9.ACCR : P9.ACCR + 36] = rho_part.ravel()
+        return cls(**cls._fields(system, built, altitude, apparent_masses), joint=joint)
+
+    def payload_body(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Position (m) of the payload's centre from C and its velocity (m/s), canopy body
+        axes, of states (n, 18)."""
+        from ramair.frames import body_to_ned
+
+        # body_to_ned gives the transpose of the 3-2-1 rotation: here payload → canopy axes
+        t_pb = body_to_ned(states[:, S9.PHI_R], states[:, S9.THETA_R], states[:, S9.PSI_R])
+        r_cj = np.array([self.params[P9.JX], 0.0, self.params[P9.JZ]])
+        r_jp = np.einsum("nij,j->ni", t_pb, [self.params[P9.DX], 0.0, self.params[P9.DZ]])
+        omega = states[:, S9.P : S9.R + 1]
+        omega_p = np.einsum("nij,nj->ni", t_pb, states[:, S9.P_P : S9.R_P + 1])
+        v = states[:, S9.U : S9.W + 1] + np.cross(omega, r_cj) + np.cross(omega_p, r_jp)
+        return r_cj + r_jp, v
+
+    def equilibrium(self, brake=0.0, altitude=0.0, heading=0.0, wind=None):
+        """The steady glide of the 9-DOF: (state, the §6 trim it was refined from)."""
+        from ramair.dynamics.equilibrium import two_body_state
+
+        return two_body_state(self, brake, altitude, heading, wind)
+
+
+def payload_pull(
+    system: System, aero: AeroModel, altitude: float, environment: Environment | None
+) -> np.ndarray:
+    """The direction (unit, canopy body axes, pointing down from the confluence point) of
+    the payload's pull on the lines in the §6 trimmed glide at `altitude`: its weight and
+    its drag and lift. The 9-DOF puts the confluence point on this line through the
+    payload's centre, R·(sin μ, 0, cos μ) from C, so that the rigging angle means for it
+    what it means for the §6 trim and the 6-DOF — the canopy's incidence to the line to
+    the payload — and its glide is theirs (docs/dynamics.md)."""
+    from ramair.steady.trim import trim
+
+    env = environment or Environment()
+    t = trim(system, 0.0, altitude, aero=aero)
+    theta = t.alpha - t.gamma
+    rho = float(env.density(altitude))
+    coeff = aero.coefficients(t.alpha, 0.0).payload
+    q_s = 0.5 * rho * t.V**2 * system.canopy.area
+    ca, sa = np.cos(t.alpha), np.sin(t.alpha)
+    drag = -float(coeff.CD) * q_s * np.array([ca, 0.0, sa])
+    lift = float(coeff.CL) * q_s * np.array([sa, 0.0, -ca])
+    weight = system.payload.mass * G0 * np.array([-np.sin(theta), 0.0, np.cos(theta)])
+    force = weight + drag + lift
+    return force / np.linalg.norm(force)
+
+
+def canopy_mass_matrix(prm, apparent: np.ndarray, fabric, added: ApparentMass, scale: float):
+    """The 9-DOF canopy body's 6 × 6 mass matrix about C at density ratio `scale`: fabric
+    and enclosed air at C, the apparent masses."""
+    m = prm[P9.MC] + prm[P9.MAIR] * scale
+    M = apparent * scale
+    M[[0, 1, 2], [0, 1, 2]] += m
+    for i in range(3):
+        M[3 + i, 3 + i] += fabric[i] + added.enclosed_inertia[i] * scale
+    return M
 
 
 def mass_matrix(prm: np.ndarray, scale: float) -> np.ndarray:
     """The 6 × 6 mass matrix about the canopy quarter chord C (kg, kg·m, kg·m²) at density
     ratio `scale` = ρ/ρ_ref: the rigid payload and fabric, the enclosed air and the apparent
     masses, the last two in proportion to density (docs/dynamics.md)."""
-    mp, rpx, rpz = prm[P_MP], prm[P_RPX], prm[P_RPZ]
-    m = mp + prm[P_MC] + prm[P_MAIR] * scale
-    M = prm[P_AM : P_AM + 36].reshape(6, 6) * scale
+    mp, rpx, rpz = prm[P6.MP], prm[PA.RPX], prm[PA.RPZ]
+    m = mp + prm[P6.MC] + prm[P6.MAIR] * scale
+    M = prm[PA.AM : PA.AM + 36].reshape(6, 6) * scale
     M[[0, 1, 2], [0, 1, 2]] += m
     # −m [r_g]× and m [r_g]×, with m r_g = m_p r_P (the air and fabric sit at C)
     M[0, 4] += mp * rpz
@@ -330,11 +577,11 @@ def mass_matrix(prm: np.ndarray, scale: float) -> np.ndarray:
     M[5, 1] += mp * rpx
     M[2, 4] -= mp * rpx
     M[4, 2] -= mp * rpx
-    M[3, 3] += prm[P_ICX] + prm[P_IAIRX] * scale
-    M[4, 4] += prm[P_ICY] + prm[P_IAIRY] * scale
-    M[5, 5] += prm[P_ICZ] + prm[P_IAIRZ] * scale
-    M[3, 5] -= prm[P_IXZ]
-    M[5, 3] -= prm[P_IXZ]
+    M[3, 3] += prm[P6.ICX] + prm[P6.IAIRX] * scale
+    M[4, 4] += prm[P6.ICY] + prm[P6.IAIRY] * scale
+    M[5, 5] += prm[P6.ICZ] + prm[P6.IAIRZ] * scale
+    M[3, 5] -= prm[P6.IXZ]
+    M[5, 3] -= prm[P6.IXZ]
     return M
 
 

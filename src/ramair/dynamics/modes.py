@@ -17,6 +17,17 @@ to the set holding most of its (scaled) magnitude and named:
 * lateral (real roots by speed, which for them is what the eigenvector says: the fastest
   is all roll rate): an oscillation is the Dutch roll; of the real roots the fastest is the
   roll subsidence and the slowest the spiral.
+
+The 9-DOF adds the payload's relative angles and its rates (the relative pitch and its rate
+to the longitudinal set, relative roll and yaw to the lateral). A mode is a relative mode
+when most of its kinetic energy is the payload turning against the canopy:
+Σ I_J,i |Δ(ω_p − ω_c)_i|² (the payload's inertia about the confluence point J) above
+m |Δv_c|² + Σ I_C,i |Δω_c,i|² (the whole system moving as one, about the canopy); it is
+named by the axis holding most of that energy: "payload pitch", "payload roll" or "payload
+yaw" (with "subsidence" for a real root). Energy, not angles, tells: a soft joint lets the
+canopy roll and pitch about J while the payload hangs level (the 6-DOF's pendulum and
+Dutch roll — large relative rates, but of the canopy's large inertia about J), and a
+nearly point-like payload twisting about its own axis holds no energy worth a name.
 """
 
 from __future__ import annotations
@@ -26,17 +37,30 @@ from typing import ClassVar
 
 import numpy as np
 
-from ramair.dynamics.eom import PHI, THETA, P, Q, R, U, V, W
-from ramair.dynamics.equilibrium import trimmed_state
-from ramair.dynamics.model import DynamicsModel
+from ramair.dynamics.eom import PA, S6
+from ramair.dynamics.protocol import Dynamics
+from ramair.dynamics.two_body import P9, S9
 from ramair.errors import InputError
 from ramair.quantities import Quantity, quantity
 
-STATES = (PHI, THETA, U, V, W, P, Q, R)
+#: The dynamic states of the 6-DOF (position and heading are ignorable), by set.
+LONGITUDINAL = (S6.THETA, S6.U, S6.W, S6.Q)
+LATERAL = (S6.PHI, S6.V, S6.P, S6.R)
+STATES = (S6.PHI, S6.THETA, S6.U, S6.V, S6.W, S6.P, S6.Q, S6.R)
+#: The 9-DOF's besides: the relative angles (the payload's rates go with them).
+RELATIVE_LONGITUDINAL = (S9.THETA_R, S9.Q_P)
+RELATIVE_LATERAL = (S9.PHI_R, S9.PSI_R, S9.P_P, S9.R_P)
+RELATIVE_ANGLES = {S9.PHI_R: "payload roll", S9.THETA_R: "payload pitch", S9.PSI_R: "payload yaw"}
+ANGLES = (S6.PHI, S6.THETA, *RELATIVE_ANGLES)
 #: Above this |Δα|/|Δγ| an oscillation moves the incidence too much to be a phugoid.
 PHUGOID_RATIO = 0.5
-LONGITUDINAL = (THETA, U, W, Q)
-LATERAL = (PHI, V, P, R)
+
+
+def dynamic_states(model: Dynamics) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """The longitudinal and lateral dynamic states of `model`, as offsets of its state."""
+    if model.state_layout.size > S6.R + 1:
+        return LONGITUDINAL + RELATIVE_LONGITUDINAL, LATERAL + RELATIVE_LATERAL
+    return LONGITUDINAL, LATERAL
 
 
 @dataclass(frozen=True)
@@ -104,17 +128,20 @@ class ModesResult:
         }
 
 
-def jacobian(model: DynamicsModel, state: np.ndarray, brake: float) -> np.ndarray:
-    """∂ẋ/∂x over the eight dynamic states by central differences."""
-    n = len(STATES)
+def jacobian(model: Dynamics, state: np.ndarray, brake: float, states=None) -> np.ndarray:
+    """∂ẋ/∂x over the dynamic states (default STATES, the 6-DOF's eight) by central
+    differences: steps of 1e-5 m/s in the speeds, 1e-6 rad and rad/s in the rest."""
+    states = list(STATES if states is None else states)
+    n = len(states)
     J = np.empty((n, n))
-    scale = np.array([1e-6 if k in (PHI, THETA, P, Q, R) else 1e-5 for k in STATES])
-    for j, k in enumerate(STATES):
-        dx = np.zeros(12)
-        dx[k] = scale[j]
+    speeds = (S6.U, S6.V, S6.W)
+    for j, k in enumerate(states):
+        step = 1e-5 if k in speeds else 1e-6
+        dx = np.zeros(state.size)
+        dx[k] = step
         f1 = model.state_derivative(state + dx, brake, brake)
         f0 = model.state_derivative(state - dx, brake, brake)
-        J[:, j] = (f1[list(STATES)] - f0[list(STATES)]) / (2 * scale[j])
+        J[:, j] = (f1[states] - f0[states]) / (2 * step)
     return J
 
 
@@ -131,33 +158,68 @@ def _mode(name: str, lam: complex) -> Mode:
     )
 
 
-def incidence_to_path(vector: np.ndarray, state: np.ndarray) -> float:
-    """|Δα|/|Δγ| of an eigenvector (over STATES) about the glide `state`: the incidence
+def incidence_to_path(vector: np.ndarray, state: np.ndarray, states=STATES) -> float:
+    """|Δα|/|Δγ| of an eigenvector (over `states`) about the glide `state`: the incidence
     change α = atan(w/u) beside the flight-path change γ = Θ − α (complex amplitudes, so
     that their phases count)."""
-    d = dict(zip(STATES, vector, strict=True))
-    u0, w0 = state[U], state[W]
-    d_alpha = (u0 * d[W] - w0 * d[U]) / (u0 * u0 + w0 * w0)
-    d_gamma = d[THETA] - d_alpha
+    d = dict(zip(states, vector, strict=True))
+    u0, w0 = state[S6.U], state[S6.W]
+    d_alpha = (u0 * d[S6.W] - w0 * d[S6.U]) / (u0 * u0 + w0 * w0)
+    d_gamma = d[S6.THETA] - d_alpha
     return float(abs(d_alpha) / max(abs(d_gamma), 1e-300))
 
 
-def modes(model: DynamicsModel, brake: float = 0.0, altitude: float | None = None) -> ModesResult:
-    """The named linear modes of the glide of `model` at symmetric brakes `brake` (rad)."""
+def relative_angle(vector: np.ndarray, states, model: Dynamics) -> int | None:
+    """The relative angle (RELATIVE_ANGLES) whose axis holds most of an eigenvector's
+    kinetic energy of the payload turning against the canopy, if that energy exceeds the
+    system's moving as one; else None. vector: over `states`, unscaled; relative rates as
+    differences of body rates (the modes are taken about an equilibrium where the payload
+    hangs within a degree of its rigged place)."""
+    d = dict(zip(states, vector, strict=True))
+    if S9.Q_P not in d:
+        return None
+    prm = model.params
+    mp = prm[P9.MP]
+    about_j = np.diag(prm[P9.IJ : P9.IJ + 9].reshape(3, 3))
+    zc, xc = prm[PA.RPZ], prm[PA.RPX]
+    about_c = (
+        mp * zc * zc + prm[P9.ICX] + prm[P9.IAIRX],
+        mp * (xc * xc + zc * zc) + prm[P9.ICY] + prm[P9.IAIRY],
+        mp * xc * xc + prm[P9.ICZ] + prm[P9.IAIRZ],
+    )
+    axes = {S9.PHI_R: (S9.P_P, S6.P), S9.THETA_R: (S9.Q_P, S6.Q), S9.PSI_R: (S9.R_P, S6.R)}
+    relative = {
+        k: about_j[i] * abs(d[own] - d[canopy]) ** 2
+        for i, (k, (own, canopy)) in enumerate(axes.items())
+    }
+    speeds = sum(abs(d[k]) ** 2 for k in (S6.U, S6.V, S6.W))
+    system = (mp + prm[P9.MC]) * speeds + sum(
+        i * abs(d[k]) ** 2 for i, k in zip(about_c, (S6.P, S6.Q, S6.R), strict=True)
+    )
+    if sum(relative.values()) <= system:
+        return None
+    return max(relative, key=relative.get)
+
+
+def modes(model: Dynamics, brake: float = 0.0, altitude: float | None = None) -> ModesResult:
+    """The named linear modes of the glide of `model` (6-DOF or 9-DOF) at symmetric brakes
+    `brake` (rad), about the model's own equilibrium."""
     h = model.reference_altitude if altitude is None else altitude
-    x0, _ = trimmed_state(model, brake, h)
-    J = jacobian(model, x0, brake)
+    x0, _ = model.equilibrium(brake, h)
+    lon_states, lat_states = dynamic_states(model)
+    states = tuple(sorted(lon_states + lat_states))
+    J = jacobian(model, x0, brake, states)
     lam, vec = np.linalg.eig(J)
-    # scale the states so that angles, speeds and rates weigh alike: θ, φ by 1 rad, speeds by
-    # V, rates by V/R
-    V0 = float(np.hypot(x0[U], x0[W]))
+    # scale the states so that angles, speeds and rates weigh alike: angles by 1 rad, speeds
+    # by V, rates by V/R
+    V0 = float(np.hypot(x0[S6.U], x0[S6.W]))
     R0 = float(np.linalg.norm(model.payload_offset))
     weights = np.array(
-        [1.0 if k in (PHI, THETA) else (1 / V0 if k in (U, V, W) else R0 / V0) for k in STATES]
+        [1.0 if k in ANGLES else (1 / V0 if k in (S6.U, S6.V, S6.W) else R0 / V0) for k in states]
     )
-    lon_idx = [STATES.index(k) for k in LONGITUDINAL]
-    lat_idx = [STATES.index(k) for k in LATERAL]
-    lon, lat = [], []
+    lon_idx = [states.index(k) for k in lon_states]
+    lat_idx = [states.index(k) for k in lat_states]
+    lon, lat, relative = [], [], []
     seen = set()
     shape = {}  # eigenvalue → |Δα|/|Δγ| of its eigenvector
     for i, ev in enumerate(lam):
@@ -167,9 +229,13 @@ def modes(model: DynamicsModel, brake: float = 0.0, altitude: float | None = Non
         if key in seen:
             continue
         seen.add(key)
+        which = relative_angle(vec[:, i], states, model)
+        if which is not None:
+            relative.append((RELATIVE_ANGLES[which], complex(ev)))
+            continue
         v = np.abs(vec[:, i]) * weights
         (lon if np.sum(v[lon_idx] ** 2) >= np.sum(v[lat_idx] ** 2) else lat).append(complex(ev))
-        shape[complex(ev)] = incidence_to_path(vec[:, i], x0)
+        shape[complex(ev)] = incidence_to_path(vec[:, i], x0, states)
     named: list[Mode] = []
     osc = sorted([ev for ev in lon if abs(ev.imag) > 1e-6], key=lambda ev: shape[ev])
     for j, ev in enumerate(osc):
@@ -187,6 +253,8 @@ def modes(model: DynamicsModel, brake: float = 0.0, altitude: float | None = Non
             else ("spiral" if j == len(real) - 1 else "lateral subsidence")
         )
         named.append(_mode(name, ev))
+    for name, ev in sorted(relative, key=lambda m: (m[0], m[1].real)):
+        named.append(_mode(name if abs(ev.imag) > 1e-6 else f"{name} subsidence", ev))
     return ModesResult(modes=tuple(named), jacobian=J, state=x0, brake=float(brake))
 
 
@@ -195,16 +263,18 @@ def modes(model: DynamicsModel, brake: float = 0.0, altitude: float | None = Non
 RK4_STABLE = 2.5
 
 
-def stable_time_step(model: DynamicsModel, brake: float = 0.0, altitude: float | None = None):
+def stable_time_step(model: Dynamics, brake: float = 0.0, altitude: float | None = None):
     """The largest time step (s) at which the batched RK4 stays stable for `model` gliding
     at brakes `brake` (rad): RK4_STABLE over the fastest eigenvalue's modulus."""
     h = model.reference_altitude if altitude is None else altitude
-    x0, _ = trimmed_state(model, brake, h)
-    fastest = float(np.max(np.abs(np.linalg.eigvals(jacobian(model, x0, brake)))))
+    x0, _ = model.equilibrium(brake, h)
+    lon_states, lat_states = dynamic_states(model)
+    J = jacobian(model, x0, brake, tuple(sorted(lon_states + lat_states)))
+    fastest = float(np.max(np.abs(np.linalg.eigvals(J))))
     return RK4_STABLE / fastest if fastest > 0 else np.inf
 
 
-def check_time_step(model: DynamicsModel, dt: float, brake: float = 0.0, altitude=None) -> None:
+def check_time_step(model: Dynamics, dt: float, brake: float = 0.0, altitude=None) -> None:
     """Refuse a time step `dt` (s) too large for RK4 on this system's fastest mode."""
     limit = stable_time_step(model, brake, altitude)
     if dt > limit:

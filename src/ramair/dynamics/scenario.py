@@ -5,6 +5,7 @@ how long. Example (examples/scenarios/flare-small.toml):
     altitude = 400.0                  # m MSL, the canopy's at the start (ISA)
     ground_elevation_m = 0.0          # m MSL: the run stops when the payload reaches it
     apparent_masses = "barrows"       # or "lissaman-brown"
+    model = "6dof"                    # or "9dof": canopy and payload as two bodies
     duration = 40.0                   # s
     dt = 0.02                         # s
     record_every = 5                  # steps between recorded rows
@@ -36,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ramair.dynamics.history import COLUMNS
+from ramair.dynamics.history import COLUMNS, TWO_BODY_COLUMNS
 from ramair.dynamics.inputs import ControlSchedule, Ramp
 from ramair.errors import InputError, check_keys
 from ramair.files import load_toml
@@ -57,6 +58,7 @@ TOP_KEYS = {
     "outputs",
     "ground_elevation_m",
     "apparent_masses",
+    "model",
 }
 
 
@@ -78,6 +80,7 @@ class Scenario:
     system_file: str = ""
     ground: float = 0.0  # m MSL: the run stops when the payload reaches it
     apparent_masses: str = "barrows"  # or "lissaman-brown" (ramair.dynamics.model)
+    model: str = "6dof"  # or "9dof" (ramair.dynamics.protocol.MODELS)
 
     @property
     def files(self) -> tuple[Path, ...]:
@@ -236,12 +239,19 @@ def load_scenario(path: str | Path) -> Scenario:
                 rise=_num(g, "rise", where, 0.0, low=0.0, high=MAX_DURATION, unit=" s"),
             )
         )
-    outputs = data.get("outputs", list(COLUMNS))
+    from ramair.dynamics.protocol import DEFAULT_MODEL, MODELS
+
+    model = data.get("model", DEFAULT_MODEL)
+    if model not in MODELS:
+        raise InputError("model", model, f"must be one of {', '.join(MODELS)}")
+    known = COLUMNS + (TWO_BODY_COLUMNS if model == "9dof" else ())
+    outputs = data.get("outputs", list(known))
     if not isinstance(outputs, list) or not outputs:
         raise InputError("outputs", outputs, "must be a list of column names")
     for name in outputs:
-        if not isinstance(name, str) or name not in COLUMNS:
-            raise InputError("outputs", name, f"unknown column; known: {', '.join(COLUMNS)}")
+        if not isinstance(name, str) or name not in known:
+            why = ' (the 9-DOF\'s: model = "9dof")' if name in TWO_BODY_COLUMNS else ""
+            raise InputError("outputs", name, f"unknown column{why}; known: {', '.join(known)}")
     if len(set(outputs)) != len(outputs):
         raise InputError("outputs", outputs, "names a column twice")
     wind = WindProfile.calm()
@@ -291,29 +301,29 @@ def load_scenario(path: str | Path) -> Scenario:
         system_file=str(system_file),
         ground=ground,
         apparent_masses=apparent,
+        model=model,
     )
 
 
 def run_scenario(scenario: Scenario):
-    """Build the model, start trimmed, integrate. Returns the TimeHistory."""
-    from ramair.dynamics.equilibrium import trimmed_state
+    """Build the scenario's model (6-DOF or 9-DOF), start it in its equilibrium glide,
+    integrate. Returns the TimeHistory."""
     from ramair.dynamics.integrate import simulate
-    from ramair.dynamics.model import DynamicsModel
     from ramair.dynamics.modes import check_time_step
+    from ramair.dynamics.protocol import build_model
     from ramair.environment import Environment
 
     env = Environment(wind=scenario.wind, ground=scenario.ground)
-    model = DynamicsModel.from_system(
+    model = build_model(
         scenario.system,
+        scenario.model,
         scenario.altitude,
         environment=env,
         apparent_masses=scenario.apparent_masses,
     )
     check_time_step(model, scenario.dt, scenario.initial_brakes, scenario.altitude)
     w0 = scenario.wind.at(scenario.altitude)
-    x0, _ = trimmed_state(
-        model, scenario.initial_brakes, scenario.altitude, scenario.heading, wind=w0
-    )
+    x0, _ = model.equilibrium(scenario.initial_brakes, scenario.altitude, scenario.heading, wind=w0)
     return simulate(
         model,
         x0,

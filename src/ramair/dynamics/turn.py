@@ -45,6 +45,7 @@ class FlownTurn:
     w: float
     altitude: float
     rate_variation: float
+    model: str = "6dof"
 
     QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
         Quantity("direction", "turn direction"),
@@ -60,7 +61,7 @@ class FlownTurn:
 
     def to_dict(self) -> dict:
         return {
-            "model": "6dof",
+            "model": self.model,
             "asym_deg": math.degrees(self.asymmetric),
             "direction": "right" if self.turn_rate > 0 else "left",
             "turn_rate_deg_s": math.degrees(self.turn_rate),
@@ -82,16 +83,17 @@ def flown_turn(
     dt: float = 0.02,
     duration: float = DURATION,
     window: float = WINDOW,
+    model: str = "6dof",
 ) -> FlownTurn:
-    """Fly `system` trimmed, pull one side's brake to `asymmetric` (rad; + right side) over
-    1 s from t = 2 s and hold it; read the turn over the last `window` s. The run starts
-    high enough that the window's middle is at `altitude` (m, within 10 m)."""
-    from ramair.dynamics.eom import PHI, PSI, U, V, W, Z
-    from ramair.dynamics.equilibrium import trimmed_state
+    """Fly `system` trimmed in the dynamics `model` ("6dof" or "9dof"), pull one side's
+    brake to `asymmetric` (rad; + right side) over 1 s from t = 2 s and hold it; read the
+    turn over the last `window` s. The run starts high enough that the window's middle is
+    at `altitude` (m, within 10 m)."""
+    from ramair.dynamics.eom import S6
     from ramair.dynamics.history import canopy_velocity_ned
     from ramair.dynamics.inputs import ControlSchedule, Ramp
     from ramair.dynamics.integrate import simulate
-    from ramair.dynamics.model import DynamicsModel
+    from ramair.dynamics.protocol import build_model
 
     size = abs(asymmetric)
     if not 0 < size <= system.brakes.max:
@@ -110,19 +112,19 @@ def flown_turn(
     start = altitude + trim(system, 0.0, altitude).w * middle
     env = Environment(ground=altitude - 3000.0)
     for _ in range(3):
-        model = DynamicsModel.from_system(system, start, environment=env)
-        x0, _ = trimmed_state(model, 0.0, start)
-        history = simulate(model, x0, duration, dt=dt, controls=controls, record_every=5)
+        dynamics = build_model(system, model, start, environment=env)
+        x0, _ = dynamics.equilibrium(0.0, start)
+        history = simulate(dynamics, x0, duration, dt=dt, controls=controls, record_every=5)
         if int(history.status[0]) != 0:
             raise AnalysisError(f"the flown turn did not finish: {history.reason()}")
-        reached = float(np.interp(middle, history.t, -history.states[0][:, Z]))
+        reached = float(np.interp(middle, history.t, -history.states[0][:, S6.Z]))
         if abs(reached - altitude) < ALTITUDE_TOLERANCE:
             break
         start += altitude - reached
     s = history.states[0]
     t = history.t
     last = t >= t[-1] - window
-    heading = np.unwrap(s[:, PSI])
+    heading = np.unwrap(s[:, S6.PSI])
     rate = np.gradient(heading, t)
     mean_rate = float(np.mean(rate[last]))
     variation = float(np.ptp(rate[last]) / abs(mean_rate)) if mean_rate else math.inf
@@ -133,16 +135,17 @@ def flown_turn(
         )
     v_ned = canopy_velocity_ned(s)
     ground = np.hypot(v_ned[last, 0], v_ned[last, 1])
-    speed = np.linalg.norm(s[last, U : U + 3], axis=1)
+    speed = np.linalg.norm(s[last, S6.U : S6.W + 1], axis=1)
     return FlownTurn(
         asymmetric=float(asymmetric),
         turn_rate=mean_rate,
         radius=float(np.mean(ground) / abs(mean_rate)),
-        bank=float(np.mean(s[last, PHI])),
-        sideslip=float(np.mean(np.arcsin(s[last, V] / speed))),
-        alpha=float(np.mean(np.arctan2(s[last, W], s[last, U]))),
+        bank=float(np.mean(s[last, S6.PHI])),
+        sideslip=float(np.mean(np.arcsin(s[last, S6.V] / speed))),
+        alpha=float(np.mean(np.arctan2(s[last, S6.W], s[last, S6.U]))),
         V=float(np.mean(speed)),
         w=float(np.mean(v_ned[last, 2])),
-        altitude=float(np.mean(-s[last, Z])),
+        altitude=float(np.mean(-s[last, S6.Z])),
         rate_variation=variation,
+        model=model,
     )

@@ -314,13 +314,13 @@ class Settling:
 def _unsettled(states: np.ndarray, wind: np.ndarray, trim, env: Environment) -> np.ndarray:
     """Records whose air-relative speed or path angle lies outside the band of the trimmed
     glide at their height (SETTLED_SPEED, SETTLED_PATH)."""
-    from ramair.dynamics.eom import Z
+    from ramair.dynamics.eom import S6
     from ramair.dynamics.history import canopy_velocity_ned
 
     air = canopy_velocity_ned(states) - wind
     v = np.linalg.norm(air, axis=1)
     gamma = np.arctan2(air[:, 2], np.hypot(air[:, 0], air[:, 1]))
-    density = np.asarray(env.density(-states[:, Z]), dtype=float)
+    density = np.asarray(env.density(-states[:, S6.Z]), dtype=float)
     v_trim = trim.V * np.sqrt(trim.density / density)
     return (np.abs(v / v_trim - 1.0) > SETTLED_SPEED) | (np.abs(gamma - trim.gamma) > SETTLED_PATH)
 
@@ -337,10 +337,11 @@ def settling(
     """The 6-DOF from full open at `altitude` (m MSL), air-relative `speed` (m/s) on a path
     `angle` (rad) below the horizontal towards `heading` (rad), wings level at the trimmed
     incidence, until the glide is steady (SETTLED_SPEED, SETTLED_PATH)."""
-    from ramair.dynamics.eom import PSI, RUNNING, THETA, U, X, Y, Z
+    from ramair.dynamics.eom import S6
     from ramair.dynamics.equilibrium import trimmed_state
     from ramair.dynamics.integrate import simulate
     from ramair.dynamics.model import DynamicsModel
+    from ramair.dynamics.stepping import RUNNING
     from ramair.frames import body_to_ned
     from ramair.wind import tabulated
 
@@ -355,10 +356,10 @@ def settling(
     air_ned = speed * np.array(
         [math.cos(path) * math.cos(heading), math.cos(path) * math.sin(heading), math.sin(path)]
     )
-    x = np.zeros(12)
-    x[Z], x[THETA], x[PSI] = -altitude, pitch, heading
+    x = np.zeros(model.state_layout.size)
+    x[S6.Z], x[S6.THETA], x[S6.PSI] = -altitude, pitch, heading
     w0 = env.wind_at(np.array([altitude]))[0]
-    x[U : U + 3] = body_to_ned(0.0, pitch, heading).T @ (air_ned + w0)
+    x[S6.U : S6.W + 1] = body_to_ned(0.0, pitch, heading).T @ (air_ned + w0)
     heights = np.linspace(env.ground - 10.0, altitude + 10.0, 400)
     air_profile = tabulated(env.wind, heights)
     every = max(1, round(0.1 / dt))
@@ -385,7 +386,7 @@ def settling(
             break
     states, t, wind, unsettled = (np.concatenate(parts) for parts in zip(*pieces, strict=True))
     last = np.flatnonzero(unsettled)
-    h = -states[:, Z]
+    h = -states[:, S6.Z]
     if last.size and last[-1] == t.size - 1:
         why = history.reason()
         raise AnalysisError(
@@ -394,5 +395,5 @@ def settling(
         )
     k = int(last[-1]) + 1 if last.size else 0
     drift = np.trapezoid(wind[: k + 1, :2], t[: k + 1], axis=0) if k else np.zeros(2)
-    moved = np.array([states[k, X] - states[0, X], states[k, Y] - states[0, Y]])
+    moved = np.array([states[k, S6.X] - states[0, S6.X], states[k, S6.Y] - states[0, S6.Y]])
     return Settling(float(t[k]), float(h[k]), drift, moved - drift, angle > MAX_START_PATH)

@@ -1,0 +1,193 @@
+"""Compiled fixed-step integration of N trajectories of any dynamics model (the Python side
+is `ramair.dynamics.integrate`).
+
+One kernel serves every model: `kind` says which state derivative a stage calls (RIGID, the
+6-DOF of `eom`, inlined; TWO_BODY, the 9-DOF of `two_body`), and the state's length comes
+from the arrays. The canopy's twelve states lead every model's state (CANOPY_STATE), so the
+stop rules read them alike; only the payload's altitude differs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ramair.compiled import keep_cache_current
+from ramair.dynamics.eom import FAST, PA, S6, derivative
+from ramair.dynamics.two_body import S9, WORK, payload_altitude, two_body_derivative
+from ramair.wind import GUST_ONE_MINUS_COSINE
+
+#: The models the kernel flies.
+RIGID, TWO_BODY = 0, 1
+RUNNING, GROUND, NOT_FINITE, TUMBLING = 0, 1, 2, 3
+#: |Θ|, |φ| of the canopy (or |θ_r| of the payload to it) beyond which a run tumbles, rad.
+TUMBLE_ANGLE = 1.396
+
+
+@njit(cache=True, inline="always")
+def _table_at(times, values, side, t):
+    n = times.size
+    if t <= times[0]:
+        return values[0, side]
+    if t >= times[n - 1]:
+        return values[n - 1, side]
+    k = 0
+    while times[k + 1] < t:
+        k += 1
+    f = (t - times[k]) / (times[k + 1] - times[k])
+    return values[k, side] * (1.0 - f) + values[k + 1, side] * f
+
+
+@njit(cache=True, inline="always")
+def _wind(t, h, gusts, wind_h, wind_v, out_v, out_grad, out_rate):  # pragma: no cover - compiled
+    """Air velocity (m/s), its gradient with altitude (the profile's, 1/s) and its rate at a
+    fixed point (the gusts', m/s²) at time t (s) and altitude h (m)."""
+    n = wind_h.size
+    if h <= wind_h[0]:
+        k, f, grad = 0, 0.0, 0.0
+    elif h >= wind_h[n - 1]:
+        k, f, grad = n - 2, 1.0, 0.0
+    else:
+        k = 0
+        while wind_h[k + 1] < h:
+            k += 1
+        f = (h - wind_h[k]) / (wind_h[k + 1] - wind_h[k])
+        grad = 1.0 / (wind_h[k + 1] - wind_h[k])
+    for i in range(3):
+        out_v[i] = wind_v[k, i] * (1.0 - f) + wind_v[k + 1, i] * f
+        out_grad[i] = (wind_v[k + 1, i] - wind_v[k, i]) * grad
+        out_rate[i] = 0.0
+    for g in range(gusts.shape[0]):
+        kind, t0, dur, rise = gusts[g, 0], gusts[g, 1], gusts[g, 2], gusts[g, 3]
+        s = t - t0
+        if s < 0.0 or s > dur:
+            continue
+        if int(kind) == GUST_ONE_MINUS_COSINE:
+            w = 2.0 * np.pi / dur
+            amp = 0.5 * (1.0 - np.cos(w * s))
+            rate = 0.5 * w * np.sin(w * s)
+        else:
+            amp, rate = 1.0, 0.0
+            if rise > 0.0:
+                if s < rise:
+                    amp, rate = s / rise, 1.0 / rise
+                elif s > dur - rise:
+                    amp, rate = (dur - s) / rise, -1.0 / rise
+        for i in range(3):
+            out_v[i] += amp * gusts[g, 4 + i]
+            out_rate[i] += rate * gusts[g, 4 + i]
+
+
+@njit(cache=True)
+def _payload_altitude(kind, x, prm):  # pragma: no cover - compiled
+    if kind == TWO_BODY:
+        return payload_altitude(x, prm)
+    cph, cth, sth = np.cos(x[S6.PHI]), np.cos(x[S6.THETA]), np.sin(x[S6.THETA])
+    dz = -sth * prm[PA.RPX] + cph * cth * prm[PA.RPZ]  # earth z of the payload relative to C
+    return -(x[S6.Z] + dz)
+
+
+@njit(cache=True, inline="always")
+def _step_one(
+    kind, x, t, dt, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab, kd, ksum, tmp, air, work
+):  # pragma: no cover - compiled
+    # One derivative in the loop, inlined once (four inlined copies took LLVM minutes to
+    # compile); its output kd is summed into ksum with RK4's weights as it comes, so no
+    # stage array is chosen per stage. The middle two stages share their time and brakes.
+    # air (9): the wind, its gradient with altitude and its rate.
+    n = x.size
+    h2 = 0.5 * dt
+    wv, wg, wr = air[0:3], air[3:6], air[6:9]
+    for i in range(n):
+        tmp[i] = x[i]
+        ksum[i] = 0.0
+    bl, br = 0.0, 0.0
+    for stage in range(4):
+        ts = t if stage == 0 else (t + dt if stage == 3 else t + h2)
+        if stage != 2:
+            bl = _table_at(ctrl_t, ctrl_v, 0, ts)
+            br = _table_at(ctrl_t, ctrl_v, 1, ts)
+        _wind(ts, -tmp[S6.Z], gusts, wind_h, wind_v, wv, wg, wr)
+        if kind == RIGID:
+            derivative(tmp, bl, br, wv, wg, wr, prm, tab, kd, work)
+        else:
+            two_body_derivative(tmp, bl, br, wv, wg, wr, prm, tab, kd, work)
+        weight = 1.0 if stage == 0 or stage == 3 else 2.0
+        reach = dt if stage == 2 else h2
+        for i in range(n):
+            ksum[i] += weight * kd[i]
+            tmp[i] = x[i] + reach * kd[i]
+    for i in range(n):
+        x[i] += dt / 6.0 * ksum[i]
+
+
+@njit(cache=True, inline="always")
+def _advance(
+    kind, j, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab,
+    rec, status, stopped_at,
+):  # fmt: skip  # pragma: no cover - compiled
+    """Trajectory j of a batch, `nsteps` steps (run_batch's body)."""
+    if status[j] != RUNNING:
+        return
+    n = states.shape[1]
+    x = states[j].copy()
+    kd = np.empty(n)
+    ksum = np.empty(n)
+    tmp = np.empty(n)
+    air = np.empty(9)
+    work = np.empty(WORK)
+    for i in range(n):
+        rec[j, 0, i] = x[i]
+    # views taken once: a view made in the loop costs two atomic reference counts a step
+    ct, cv, gj = ctrl_t[j], ctrl_v[j], gusts[j]
+    reach = prm[PA.REACH]  # no part lies lower below C
+    r_slot = 0
+    for s in range(nsteps):
+        t = t0 + s * dt
+        _step_one(kind, x, t, dt, ct, cv, gj, wind_h, wind_v, prm, tab, kd, ksum, tmp, air, work)
+        bad = False
+        for i in range(n):
+            if not np.isfinite(x[i]):
+                bad = True
+        code = RUNNING
+        if bad:
+            code = NOT_FINITE
+        elif abs(x[S6.THETA]) > TUMBLE_ANGLE or abs(x[S6.PHI]) > TUMBLE_ANGLE:
+            code = TUMBLING
+        elif kind == TWO_BODY and abs(x[S9.THETA_R]) > TUMBLE_ANGLE:
+            code = TUMBLING
+        elif -x[S6.Z] - reach < prm[PA.GROUND] and (
+            _payload_altitude(kind, x, prm) < prm[PA.GROUND]
+        ):
+            code = GROUND
+        if (s + 1) % every == 0 or code != RUNNING:
+            r_slot = (s + 1 + every - 1) // every
+            if r_slot < rec.shape[1]:
+                for i in range(n):
+                    rec[j, r_slot, i] = x[i]
+        if code != RUNNING:
+            status[j] = code
+            stopped_at[j] = t + dt
+            break
+    for i in range(n):
+        states[j, i] = x[i]
+
+
+@njit(cache=True, parallel=True, error_model="numpy", fastmath=FAST)
+def run_batch(
+    kind, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab,
+    rec, status, stopped_at,
+):  # fmt: skip  # pragma: no cover
+    """Advance every running trajectory `nsteps` steps; record every `every` steps into
+    rec[:, 1:] (rec[:, 0] holds the start); stop a trajectory on the ground, on a
+    non-finite state or when it tumbles. Trajectories run in parallel. kind: RIGID or
+    TWO_BODY; prm: that model's parameters; tab: AeroTables."""
+    for j in prange(states.shape[0]):
+        _advance(
+            kind, j, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm,
+            tab, rec, status, stopped_at,
+        )  # fmt: skip
+
+
+# numba keys its cache by this file alone; this keys it by every source of compiled code
+keep_cache_current(globals())
