@@ -1,8 +1,9 @@
-"""Throughput of the 6-DOF integrator. Run: python benchmarks/bench_dynamics.py [N]
+"""Throughput of the integrator, 6-DOF and 9-DOF. Run: python benchmarks/bench_dynamics.py [N]
 
-Reports the compile time (numba caches the compiled kernels on disk, so a second process
-starts warm), one 600 s trajectory at dt = 0.02 s as a multiple of real time, and a batch
-of N trajectories × 600 s (default 1000) in trajectory-steps per second on all cores.
+Reports, for each model, the compile time (numba caches the compiled kernels on disk, so a
+second process starts warm), one 600 s trajectory at dt = 0.02 s as a multiple of real time
+(with the model's stable time step beside it), and a batch of N trajectories × 600 s
+(default 1000) in trajectory-steps per second on all cores.
 
 The machine this runs on is shared and its speed wanders by up to 2× within an hour, so a
 fixed compiled workload (ten libm calls a point, the kind of arithmetic the derivative
@@ -18,10 +19,10 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from ramair.dynamics.equilibrium import trimmed_state
 from ramair.dynamics.inputs import ControlSchedule, Ramp
 from ramair.dynamics.integrate import simulate
-from ramair.dynamics.model import DynamicsModel
+from ramair.dynamics.modes import stable_time_step
+from ramair.dynamics.protocol import MODELS, build_model
 from ramair.system import load_system
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -50,14 +51,18 @@ def machine_reference() -> float:
     return best / xs.size * 1e9
 
 
-def main(n: int = 1000) -> None:
+def bench(name: str, n: int) -> None:
+    """The figures of the dynamics model `name` (MODELS)."""
     system = load_system(EXAMPLES / "standard-300m2.toml")
     # start high enough that no trajectory lands within the 600 s
-    model = DynamicsModel.from_system(system, 7000.0)
-    x0, _ = trimmed_state(model, 0.0, 7000.0)
+    model = build_model(system, name, 7000.0)
+    x0, _ = model.equilibrium(0.0, 7000.0)
     t0 = time.perf_counter()
     simulate(model, x0, 1.0, 0.02)
-    print(f"first call (compile, or load from the numba cache): {time.perf_counter() - t0:.2f} s")
+    print(
+        f"[{name}] first call (compile, or load from the numba cache): "
+        f"{time.perf_counter() - t0:.2f} s; stable time step {stable_time_step(model):.3f} s"
+    )
     flare = ControlSchedule((Ramp(3.0, 1.7, np.radians(90.0)), Ramp(300.0, 1.7, 0.0)))
     times = []
     for _ in range(7):  # the median of seven: a shared machine's timings scatter
@@ -66,8 +71,9 @@ def main(n: int = 1000) -> None:
         times.append(time.perf_counter() - t0)
     dt, best = sorted(times)[3], min(times)
     print(
-        f"one trajectory, 600 s at dt 0.02 s (30,000 RK4 steps): median {dt * 1e3:.1f} ms "
-        f"= {600.0 / dt:,.0f}× real time, best {600.0 / best:,.0f}× (status: {h.reason()})"
+        f"[{name}] one trajectory, 600 s at dt 0.02 s (30,000 RK4 steps): median "
+        f"{dt * 1e3:.1f} ms = {600.0 / dt:,.0f}× real time, best {600.0 / best:,.0f}× "
+        f"(status: {h.reason()})"
     )
     rng = np.random.default_rng(1)
     schedules = [
@@ -82,8 +88,14 @@ def main(n: int = 1000) -> None:
     dt = time.perf_counter() - t0
     steps = n * 30000
     print(
-        f"{n} trajectories × 600 s in one batch: {dt:.1f} s = {steps / dt:,.0f} trajectory-steps/s"
+        f"[{name}] {n} trajectories × 600 s in one batch: {dt:.1f} s = "
+        f"{steps / dt:,.0f} trajectory-steps/s"
     )
+
+
+def main(n: int = 1000) -> None:
+    for name in MODELS:
+        bench(name, n)
     print(f"machine reference: {machine_reference():.0f} ns a point (140 on a quiet day)")
 
 

@@ -200,10 +200,7 @@ def test_the_relative_modes_are_named_by_their_eigenvectors(two_body):
     assert {"payload pitch", "payload roll", "payload yaw"} <= names
     assert {"phugoid", "dutch roll", "spiral"} <= names
     lam, vec = np.linalg.eig(r.jacobian)
-    states = sorted(
-        (*(S6.THETA, S6.U, S6.W, S6.Q), S9.THETA_R, S9.Q_P)
-        + (*(S6.PHI, S6.V, S6.P, S6.R), S9.PHI_R, S9.PSI_R, S9.P_P, S9.R_P)
-    )
+    states = sorted([S6.PHI, S6.THETA, *range(S6.U, S6.R + 1), *range(S9.PHI_R, S9.R_P + 1)])
     rate_of = {"payload roll": S9.P_P, "payload pitch": S9.Q_P, "payload yaw": S9.R_P}
     for name, slot in rate_of.items():
         k = int(np.argmin(np.abs(lam - r.named(name).eigenvalue)))

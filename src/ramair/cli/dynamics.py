@@ -1,4 +1,5 @@
-"""Dynamics commands: simulate (a scenario in the 6-DOF), modes (linear modes about trim)."""
+"""Dynamics commands: simulate (a scenario in the 6-DOF or the 9-DOF), modes (linear modes
+about the equilibrium glide)."""
 
 from __future__ import annotations
 
@@ -28,6 +29,24 @@ from ramair.cli.common import (
 from ramair.errors import AnalysisError, InputError
 from ramair.files import check_output_folder
 
+ModelOption = Annotated[
+    str | None,
+    typer.Option(
+        "--model",
+        help="6dof: canopy, lines and payload as one rigid body; 9dof: canopy and payload "
+        "as two bodies joined at the riser confluence (relative roll, pitch and yaw; the "
+        "system file's [joint] table). simulate: default the scenario's model.",
+        metavar="6dof|9dof",
+    ),
+]
+
+
+def _check_model(model: str | None) -> None:
+    from ramair.dynamics.protocol import MODELS
+
+    if model is not None and model not in MODELS:
+        raise InputError("--model", model, f"must be one of {', '.join(MODELS)}")
+
 
 @command(app, "simulate")
 def simulate_cmd(
@@ -51,14 +70,17 @@ def simulate_cmd(
             "and .png, for diagnosis (exit status 1 all the same).",
         ),
     ] = False,
+    model: ModelOption = None,
     json_out: JsonFlag = False,
 ) -> None:
-    """Fly a scenario with the 6-DOF model (§7–8): time history, plot and key figures.
+    """Fly a scenario in the 6-DOF or the 9-DOF (§7–8): time history, plot, key figures.
 
     A scenario runs at most 2,000,000 steps and records at most 200,000 rows; a time step
     too large for the system's fastest mode is refused before the run. A run that diverges
     writes nothing (see --keep-partial) and exits with status 1.
     """
+    import dataclasses
+
     import numpy as np
 
     from ramair.dynamics.history import KeyFigures, columns, key_figures
@@ -66,8 +88,14 @@ def simulate_cmd(
     from ramair.dynamics.scenario import load_scenario, run_scenario
     from ramair.files import atomic_paths
 
+    _check_model(model)
     check_output_folder(out_dir, "--out")
     sc = load_scenario(scenario)
+    if model is not None and model != sc.model:
+        from ramair.dynamics.history import COLUMNS
+
+        outputs = sc.outputs if model == "9dof" else tuple(c for c in sc.outputs if c in COLUMNS)
+        sc = dataclasses.replace(sc, model=model, outputs=outputs)
     warn(sc.system.warnings())
     for suffix in ("", ".partial"):
         for ext in (".csv", ".png"):
@@ -100,14 +128,22 @@ def simulate_cmd(
             plots().time_history_figure({k: v[ok] for k, v in cols.items()}, sc.name),
             tmp["png"],
         )
-    data = {"scenario": sc.name, "csv": str(csv_file), "plot": str(png_file), **fig.to_dict()}
+    data = {
+        "scenario": sc.name,
+        "model": sc.model,
+        "csv": str(csv_file),
+        "plot": str(png_file),
+        **fig.to_dict(),
+    }
     if diverged:
         raise AnalysisError(f"{stopped} (partial history kept in {csv_file})")
     if json_out:
         print_json(data)
         return
     show(
-        quantity_table(f"{sc.name} — {fig.status}", fig.to_dict(), KeyFigures.QUANTITIES),
+        quantity_table(
+            f"{sc.name} ({sc.model}) — {fig.status}", fig.to_dict(), KeyFigures.QUANTITIES
+        ),
         f"time history: {csv_file}; plot: {png_file}",
     )
 
@@ -129,25 +165,41 @@ def modes_cmd(
             "§7 runs fly (glide, trim and brakes default to sea level).",
         ),
     ] = 400.0,
+    model: ModelOption = None,
     json_out: JsonFlag = False,
 ) -> None:
-    """Linear modes about the trimmed glide: period, damping, time to half (§7–8)."""
-    from ramair.dynamics.model import DynamicsModel
+    """Linear modes about the equilibrium glide: period, damping, time to half (§7–8); the
+    9-DOF's also the payload's own swings, and its equilibrium beside the §6 trim."""
+    from ramair.dynamics.equilibrium import EquilibriumOffset, equilibrium_offset
     from ramair.dynamics.modes import Mode
     from ramair.dynamics.modes import modes as linear_modes
+    from ramair.dynamics.protocol import DEFAULT_MODEL, build_model
 
+    _check_model(model)
     check_altitude(altitude)
     system = load(file)
-    model = DynamicsModel.from_system(system, altitude)
-    result = linear_modes(model, math.radians(brakes_deg), altitude)
-    finite(result.to_dict())
+    dynamics = build_model(system, model or DEFAULT_MODEL, altitude)
+    brake = math.radians(brakes_deg)
+    result = linear_modes(dynamics, brake, altitude)
+    offset = equilibrium_offset(dynamics, *dynamics.equilibrium(brake, altitude))
+    data = {"model": dynamics.name, **result.to_dict(), "equilibrium": offset.to_dict()}
+    finite(data)
     if json_out:
-        print_json(result.to_dict())
+        print_json(data)
         return
     show(
         rows_table(
-            title(system.name, f"Modes at brakes {brakes_deg:g}°, {altitude:g} m"),
+            title(
+                system.name, f"Modes at brakes {brakes_deg:g}°, {altitude:g} m ({dynamics.name})"
+            ),
             [m.to_row() for m in result.modes],
             Mode.COLUMNS,
+        )
+    )
+    show(
+        quantity_table(
+            "Its equilibrium glide beside the §6 trim",
+            offset.to_dict(),
+            EquilibriumOffset.QUANTITIES,
         )
     )

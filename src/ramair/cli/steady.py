@@ -257,17 +257,18 @@ def turn_cmd(
         str,
         typer.Option(
             help="eq19: the steady turn of eqs (19)–(20); 6dof: flown in the 6-DOF until it "
-            "settles (with sideslip, roll and the pendulum).",
-            metavar="eq19|6dof",
+            "settles (with sideslip, roll and the pendulum); 9dof: flown in the two-body "
+            "9-DOF (the payload swinging and twisting against the canopy).",
+            metavar="eq19|6dof|9dof",
         ),
     ] = "eq19",
     altitude: Altitude = 0.0,
     json_out: JsonFlag = False,
 ) -> None:
-    """Steady turn from eqs (19)–(20), or flown in the 6-DOF: rate, radius, bank (and, flown,
-    sideslip and sink); the spiral boundary of §8.3."""
-    if model not in ("eq19", "6dof"):
-        raise InputError("--model", model, "must be eq19 or 6dof")
+    """Steady turn from eqs (19)–(20), or flown in the 6-DOF or the 9-DOF: rate, radius, bank
+    (and, flown, sideslip and sink); the spiral boundary of §8.3."""
+    if model not in ("eq19", "6dof", "9dof"):
+        raise InputError("--model", model, "must be eq19, 6dof or 9dof")
     check_altitude(altitude)
     system = load(file)
     side = "right" if asym_deg > 0 else "left"
@@ -279,8 +280,8 @@ def turn_cmd(
     else:
         from ramair.dynamics.turn import FlownTurn, flown_turn
 
-        result = flown_turn(system, math.radians(asym_deg), max(altitude, 0.0))
-        quantities, heading = FlownTurn.QUANTITIES, "Turn flown in the 6-DOF"
+        result = flown_turn(system, math.radians(asym_deg), max(altitude, 0.0), model=model)
+        quantities, heading = FlownTurn.QUANTITIES, f"Turn flown in the {model.upper()}"
     data = result.to_dict()
     if json_out:
         print_json(data)

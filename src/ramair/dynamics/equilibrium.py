@@ -10,6 +10,10 @@ spring balance about the confluence point), found the same way from θ_r = 0.
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
 import numpy as np
 
 from ramair.dynamics.eom import S6
@@ -17,6 +21,7 @@ from ramair.dynamics.model import DynamicsModel, TwoBodyModel
 from ramair.dynamics.two_body import S9
 from ramair.errors import AnalysisError
 from ramair.frames import body_to_ned
+from ramair.quantities import Quantity, quantity
 from ramair.steady.trim import TrimResult, trim
 
 
@@ -106,4 +111,61 @@ def _newton(model, state, rows, z0, brake, wind) -> np.ndarray:
     raise AnalysisError(
         f"the {model.name} equilibrium glide did not converge from the §6 trim "
         f"(largest acceleration left {np.max(np.abs(residual(z))):.3g})"
+    )
+
+
+@dataclass(frozen=True)
+class EquilibriumOffset:
+    """How far a model's own equilibrium glide lies from the §6 trim (`ramair trim`):
+    speed V (m/s), incidence α and glide angle γ (rad) of each, and the payload's angle to
+    the canopy θ_r (rad; zero in the 6-DOF)."""
+
+    model: str
+    V: float
+    V_trim: float
+    alpha: float
+    alpha_trim: float
+    gamma: float
+    gamma_trim: float
+    theta_r: float
+
+    QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
+        quantity("model", "model"),
+        quantity("V", "speed V, equilibrium", "m/s", 3),
+        quantity("V_trim", "speed V, §6 trim", "m/s", 3),
+        quantity("alpha_deg", "incidence α, equilibrium", "deg", 2),
+        quantity("alpha_trim_deg", "incidence α, §6 trim", "deg", 2),
+        quantity("gamma_deg", "glide angle γ, equilibrium", "deg", 2),
+        quantity("gamma_trim_deg", "glide angle γ, §6 trim", "deg", 2),
+        quantity("theta_r_deg", "payload's angle to the canopy θ_r", "deg", 2),
+    )
+
+    def to_dict(self) -> dict:
+        return {
+            "model": self.model,
+            "V": self.V,
+            "V_trim": self.V_trim,
+            "alpha_deg": math.degrees(self.alpha),
+            "alpha_trim_deg": math.degrees(self.alpha_trim),
+            "gamma_deg": math.degrees(self.gamma),
+            "gamma_trim_deg": math.degrees(self.gamma_trim),
+            "theta_r_deg": math.degrees(self.theta_r),
+        }
+
+
+def equilibrium_offset(model, state: np.ndarray, trim_result: TrimResult) -> EquilibriumOffset:
+    """The equilibrium `state` of `model` (calm air, wings level) beside the §6 trim."""
+    u, w = state[S6.U], state[S6.W]
+    alpha = float(np.arctan2(w, u))
+    layout = model.state_layout.index
+    theta_r = float(state[layout.THETA_R]) if "THETA_R" in layout.__members__ else 0.0
+    return EquilibriumOffset(
+        model=model.name,
+        V=float(np.hypot(u, w)),
+        V_trim=float(trim_result.V),
+        alpha=alpha,
+        alpha_trim=float(trim_result.alpha),
+        gamma=float(alpha - state[S6.THETA]),
+        gamma_trim=float(trim_result.gamma),
+        theta_r=theta_r,
     )

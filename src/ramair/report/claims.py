@@ -17,8 +17,8 @@ from ramair.aero.parachute import ParachuteAero
 from ramair.aero.section import named_section
 from ramair.atmosphere import density
 from ramair.dynamics.history import key_figures
-from ramair.dynamics.model import DynamicsModel
 from ramair.dynamics.modes import modes
+from ramair.dynamics.protocol import build_model
 from ramair.inflation import Deployment, inflate
 from ramair.report.figures import Models
 from ramair.steady.design import drag_breakdown, maximum_lift_to_drag, sweep_aspect_length
@@ -102,7 +102,7 @@ def _modes(m: Models, name: str, brake: float):
     return _cached(
         m,
         f"modes:{name}:{brake}",
-        lambda: modes(DynamicsModel.from_system(m.system(name), 400.0), brake),
+        lambda: modes(build_model(m.system(name), m.model, 400.0), brake),
     )
 
 
@@ -1054,7 +1054,7 @@ CLAIMS: tuple[Claim, ...] = (
     near("8.2", "turn: bank", 19.8, 3.0, "deg", lambda m: deg(_turn(m).bank)),
     near(
         "8.2",
-        "turn in the 6-DOF: rate",
+        "turn flown in the dynamics: rate",
         10.0,
         0.25,
         "deg/s",
@@ -1102,6 +1102,22 @@ CLAIMS: tuple[Claim, ...] = (
 )
 
 
-def judge_all(m: Models) -> list[dict]:
-    """Every claim with ramair's value and whether it falls in its band."""
-    return [c.judge(m) for c in CLAIMS]
+def dynamic(claim: Claim) -> bool:
+    """Whether a claim is flown in the dynamics (§7, and the turn flown in §8.2): the claims
+    `ramair reproduce` judges with both models."""
+    return claim.section.startswith("7") or "flown" in claim.quantity
+
+
+def judge_all(m: Models, beside: Models | None = None) -> list[dict]:
+    """Every claim with ramair's value and whether it falls in its band; with `beside` (the
+    same examples flown in the other dynamics model) the dynamic claims carry its value too,
+    as `ramair_<model>` and `within_<model>` (None for the claims it does not change)."""
+    out = []
+    for c in CLAIMS:
+        row = c.judge(m)
+        if beside is not None:
+            other = c.judge(beside) if dynamic(c) else None
+            row[f"ramair_{beside.model}"] = None if other is None else other["ramair"]
+            row[f"within_{beside.model}"] = None if other is None else other["within"]
+        out.append(row)
+    return out

@@ -7,6 +7,7 @@ aspect ratios, rigging angles, masses, altitudes) that define each figure.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -48,6 +49,8 @@ class Models:
     """The example systems and the runs the figures and claims share, each computed once."""
 
     examples: Path
+    #: The dynamics model the scenarios and the modes are flown in ("6dof" or "9dof").
+    model: str = "6dof"
     _runs: dict = field(default_factory=dict)
 
     def system(self, name: str) -> System:
@@ -64,9 +67,10 @@ class Models:
 
     def run(self, stem: str):
         if stem not in self._runs:
-            self._runs[stem] = run_scenario(
-                load_scenario(self.examples / "scenarios" / f"{stem}.toml")
-            )
+            scenario = load_scenario(self.examples / "scenarios" / f"{stem}.toml")
+            if scenario.model != self.model:
+                scenario = dataclasses.replace(scenario, model=self.model)
+            self._runs[stem] = run_scenario(scenario)
         return self._runs[stem]
 
     def run_columns(self, stem: str) -> dict:

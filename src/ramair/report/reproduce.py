@@ -49,10 +49,19 @@ def _fmt(x: float) -> str:
     return f"{x:,.0f}" if abs(x) >= 1000 else f"{x:.4g}"
 
 
+#: The dynamics model the claims are judged in, and the one flown beside it for §7.
+MODEL, BESIDE = "6dof", "9dof"
+
+
 def _claims_html(claims: list[dict]) -> str:
     rows, classes = [], []
     for c in claims:
         lo, hi = c["band"]
+        other = c.get(f"ramair_{BESIDE}")
+        if other is None:
+            beside = ""
+        else:
+            beside = f"{_fmt(other)} ({'yes' if c[f'within_{BESIDE}'] else 'no'})"
         rows.append(
             (
                 c["section"],
@@ -63,11 +72,22 @@ def _claims_html(claims: list[dict]) -> str:
                 _fmt(c["difference"]),
                 c["unit"],
                 "yes" if c["within"] else "no",
+                beside,
             )
         )
         classes.append("hit" if c["within"] else "miss")
-    headers = ("§", "quantity", "reference", "band", "ramair", "difference", "unit", "within")
-    return H.table(headers, rows, text_columns=(0, 1, 6, 7), row_classes=classes)
+    headers = (
+        "§",
+        "quantity",
+        "reference",
+        "band",
+        "ramair (6-DOF)",
+        "difference",
+        "unit",
+        "within",
+        "9-DOF (within)",
+    )
+    return H.table(headers, rows, text_columns=(0, 1, 6, 7, 8), row_classes=classes)
 
 
 def reproduce(out: str | Path, examples: str | Path = EXAMPLES) -> Reproduction:
@@ -80,7 +100,7 @@ def reproduce(out: str | Path, examples: str | Path = EXAMPLES) -> Reproduction:
     if not (examples / "standard-300m2.toml").exists():
         raise InputError("examples", str(examples), "must be ramair's examples folder")
     out.mkdir(parents=True, exist_ok=True)
-    models = Models(examples)
+    models = Models(examples, MODEL)
     files: dict[int, Path] = {}
     for number, caption, draw in FIGURES:
         fig = draw(models)
@@ -88,7 +108,7 @@ def reproduce(out: str | Path, examples: str | Path = EXAMPLES) -> Reproduction:
         path = out / f"fig-{number:02d}.png"
         write_atomic(path, H.png_bytes(fig))
         files[number] = path
-    claims = judge_all(models)
+    claims = judge_all(models, beside=Models(examples, BESIDE))
     buf = io.StringIO()
     writer = csv.writer(buf)
     writer.writerow(
@@ -102,6 +122,8 @@ def reproduce(out: str | Path, examples: str | Path = EXAMPLES) -> Reproduction:
             "ramair",
             "difference",
             "within",
+            f"ramair_{BESIDE}",
+            f"within_{BESIDE}",
         ]
     )
     for c in claims:
@@ -115,11 +137,16 @@ def reproduce(out: str | Path, examples: str | Path = EXAMPLES) -> Reproduction:
                 c["ramair"],
                 c["difference"],
                 c["within"],
+                "" if c[f"ramair_{BESIDE}"] is None else c[f"ramair_{BESIDE}"],
+                "" if c[f"within_{BESIDE}"] is None else c[f"within_{BESIDE}"],
             ]
         )
     write_atomic(out / "claims.csv", buf.getvalue())
     write_atomic(out / "claims.json", json.dumps(claims, indent=2))
     within = sum(c["within"] for c in claims)
+    flown = [c for c in claims if c[f"within_{BESIDE}"] is not None]
+    flown_6 = sum(c["within"] for c in flown)
+    flown_9 = sum(c[f"within_{BESIDE}"] for c in flown)
     gallery = "".join(H.figure(files[n].name, f"Fig {n}: {caption}") for n, caption, _ in FIGURES)
     not_drawn = H.table(
         ("Fig", "what it is"), [(n, what) for n, what in sorted(DIAGRAMS.items())], (1,)
@@ -133,7 +160,10 @@ def reproduce(out: str | Path, examples: str | Path = EXAMPLES) -> Reproduction:
         'tuned. Data: <a href="claims.csv">claims.csv</a>, '
         '<a href="claims.json">claims.json</a>.</p>',
         f"<h2>Quantitative statements of §3–9</h2><p>{within} of {len(claims)} within their "
-        "band.</p>",
+        f"band. The {len(flown)} flown in the dynamics (§7 and the flown turn of §8.2) are "
+        f"judged in the rigid 6-DOF and, beside it, in the two-body 9-DOF (canopy and "
+        f"payload joined at the riser confluence, the system files' [joint] defaults): "
+        f"{flown_6} within with the 6-DOF, {flown_9} with the 9-DOF.</p>",
         _claims_html(claims),
         f"<h2>Figures</h2><p>{len(files)} figures computed.</p>",
         f'<div class="gallery">{gallery}</div>',
