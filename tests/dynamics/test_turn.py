@@ -69,7 +69,9 @@ def test_the_turn_command_takes_a_model_and_a_signed_deflection():
     assert d["turn_rate_deg_s"] == pytest.approx(3.6, abs=0.1)  # eq (19): 10.9 at 1000 m
     assert {"radius_m", "bank_deg", "sideslip_deg", "w"} <= set(d)
     bad = run_cli("turn", TURN, "--asym-deg", "21", "--model", "lifting-line")
-    assert bad.exit_code == 2 and "--model = 'lifting-line': must be eq19 or 6dof" in bad.stderr
+    assert (
+        bad.exit_code == 2 and "--model = 'lifting-line': must be eq19, 6dof or 9dof" in bad.stderr
+    )
     assert np.isfinite(d["radius_m"])
 
 

@@ -218,3 +218,76 @@ def test_the_payload_lands(small):
     h_p = columns(h)["h"][h.valid[0]]
     assert h_p[-1] <= 0.0 < h_p[-2]
     assert -h.states[0][h.valid[0]][-1, S9.Z] > 0.9 * model.params[PA.RPZ]
+
+
+def test_a_scenario_flies_the_9dof_with_its_relative_angles(tmp_path):
+    """`model = "9dof"` in a scenario: the run starts in the 9-DOF's equilibrium and its CSV
+    holds the payload's angles to the canopy; asked of the 6-DOF, those columns are refused
+    with the reason."""
+    import csv
+
+    from ramair.dynamics.scenario import load_scenario
+    from ramair.errors import InputError
+    from tests.conftest import run_cli
+
+    text = (EXAMPLES / "scenarios" / "flare-small.toml").read_text()
+    text = text.replace("duration = ", 'model = "9dof"\nduration = ', 1)
+    path = tmp_path / "flare-9.toml"
+    path.write_text(text.replace('system = "../', f'system = "{EXAMPLES}/'))
+    sc = load_scenario(path)
+    assert sc.model == "9dof" and "theta_r_deg" in sc.outputs
+    result = run_cli("simulate", path, "--out", tmp_path / "out", "--json")
+    assert result.exit_code == 0, result.stdout
+    import json
+
+    data = json.loads(result.stdout)
+    assert data["model"] == "9dof"
+    rows = list(csv.DictReader(open(data["csv"])))
+    assert abs(float(rows[0]["theta_r_deg"])) < 0.5
+    assert max(abs(float(r["theta_r_deg"])) for r in rows) > 1.0  # the flare swings it
+    six = path.read_text().replace('model = "9dof"', 'model = "6dof"\noutputs = ["theta_r_deg"]')
+    path.write_text(six)
+    with pytest.raises(InputError, match="9-DOF"):
+        load_scenario(path)
+
+
+def test_modes_and_turn_take_the_model():
+    """`ramair modes --model 9dof` names the payload's modes and sets its equilibrium beside
+    the §6 trim; `turn --model 9dof` flies the turn in it; an unknown model exits 2."""
+    import json
+
+    from tests.conftest import run_cli
+
+    system = EXAMPLES / "small-36m2.toml"
+    result = run_cli("modes", system, "--model", "9dof", "--json")
+    assert result.exit_code == 0, result.stdout
+    data = json.loads(result.stdout)
+    assert data["model"] == "9dof"
+    assert {"payload pitch", "payload yaw"} <= {m["name"] for m in data["modes"]}
+    eq = data["equilibrium"]
+    assert eq["V"] == pytest.approx(eq["V_trim"], rel=0.005)
+    table = run_cli("modes", system, "--model", "9dof")
+    assert "payload roll" in table.stdout and "§6 trim" in table.stdout
+    bad = run_cli("modes", system, "--model", "8dof")
+    assert bad.exit_code == 2 and "--model" in bad.stderr
+    turn = run_cli("turn", EXAMPLES / "turn-300m2.toml", "--asym-deg", "21", "--model", "9dof")
+    assert turn.exit_code == 0, turn.stdout
+    assert "9-DOF" in turn.stdout
+
+
+def test_the_docs_hold_the_declared_layouts():
+    """docs/dynamics.md's layout tables are the declarations' (regenerate them with
+    `protocol.layout_tables()` when a layout changes)."""
+    from ramair.dynamics.eom import AERO_PARAMS, P6, RIGID_PARAMS
+    from ramair.dynamics.protocol import layout_tables
+    from ramair.dynamics.two_body import TWO_BODY_PARAMS
+
+    docs = (Path(__file__).resolve().parents[2] / "docs" / "dynamics.md").read_text()
+    start = docs.index("<!-- layouts -->") + len("<!-- layouts -->")
+    assert docs[start : docs.index("<!-- /layouts -->")].strip() == layout_tables().strip()
+    # the models share the aerodynamic slots at the same offsets, and nothing overlaps
+    for slot in AERO_PARAMS.slots:
+        name = slot.name.upper()
+        assert RIGID_PARAMS.index[name] == TWO_BODY_PARAMS.index[name] == AERO_PARAMS.index[name]
+    assert P6.MINV_L + 6 == RIGID_PARAMS.size
+    assert S9.R_P + 1 == 18 and S9.THETA == S6.THETA

@@ -325,7 +325,7 @@ SYSTEM_EXAMPLES = [
     "small-36m2-clarky-section",
 ]
 SYSTEM_SCHEMA: dict[tuple, list[str]] = {
-    (): ["name", "canopy", "lines", "payload", "rigging", "brakes"],
+    (): ["name", "canopy", "lines", "payload", "rigging", "brakes", "joint"],
     ("canopy",): [
         "area",
         "aspect_ratio",
@@ -362,6 +362,17 @@ SYSTEM_SCHEMA: dict[tuple, list[str]] = {
     ("payload",): ["mass", "drag_coefficient", "drag_area", "lift_coefficient"],
     ("rigging",): ["angle_deg"],
     ("brakes",): ["chord_fraction", "saturation_deg", "full_drag", "stall_shift", "max_deg"],
+    ("joint",): [
+        "payload_size",
+        "riser_length",
+        "riser_spread",
+        "roll_stiffness",
+        "pitch_stiffness",
+        "yaw_stiffness",
+        "roll_damping",
+        "pitch_damping",
+        "yaw_damping",
+    ],
 }
 
 
@@ -419,6 +430,7 @@ SYSTEM_COMMANDS = [
     ("sweep", ["--wing-loading", "4,8"], True),
     ("sweep", ["--aspect-ratio", "2,3", "--length-ratio", "0.6"], True),
     ("modes", [], False),
+    ("modes", ["--model", "9dof"], False),
     ("inflate", ["--speed", "40", "--altitude", "1000"], True),
 ]
 
@@ -497,6 +509,7 @@ def scenario_docs(draw) -> dict:
     """A scenario of at most 5 s (at most 250 steps) with other fields mutated."""
     doc = base_scenario(draw(st.sampled_from(SCENARIO_SYSTEMS)), draw(SHORT_DURATIONS), 0.02)
     doc["dt"] = draw(DTS)
+    doc["model"] = draw(st.sampled_from(["6dof", "9dof"]))
     if draw(st.booleans()):
         del doc["wind"]
     # duration, dt and record_every only as below: a product of two "near" values could
@@ -525,7 +538,7 @@ def scenario_docs(draw) -> dict:
         elif what == "record_every":
             doc[what] = draw(any_ints | any_floats | texts | st.booleans())
         elif what == "top":
-            key = draw(st.sampled_from(["name", "altitude", "outputs", "system"]))
+            key = draw(st.sampled_from(["name", "altitude", "outputs", "system", "model"]))
             doc[key] = draw(value_for(doc.get(key)))
     return doc
 

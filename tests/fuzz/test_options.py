@@ -76,13 +76,23 @@ COMMANDS = {
         {
             "--asym-deg": s.float_text(-90.0, 90.0),
             "--altitude": ALTITUDE,
-            "--model": st.sampled_from(["eq19", "6dof", "eq19", "", "lifting-line"]),
+            "--model": st.sampled_from(["eq19", "6dof", "eq19", "9dof", "", "lifting-line"]),
         },
         ("--asym-deg",),
         False,
         False,
     ),
-    "modes": ([SMALL], {"--brakes-deg": BRAKES, "--altitude": ALTITUDE}, (), False, False),
+    "modes": (
+        [SMALL],
+        {
+            "--brakes-deg": BRAKES,
+            "--altitude": ALTITUDE,
+            "--model": st.sampled_from(["6dof", "9dof", "", "rigid"]),
+        },
+        (),
+        False,
+        False,
+    ),
     "inflate": (
         [MC4],
         {

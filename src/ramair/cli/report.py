@@ -59,19 +59,24 @@ def reproduce_cmd(
         return
     misses = [c for c in result.claims if not c["within"]]
     table = Table(title=f"Outside their band: {len(misses)} of {len(result.claims)} claims")
-    for col in ("§", "quantity", "reference", "ramair", "unit"):
+    for col in ("§", "quantity", "reference", "ramair", "9-DOF", "unit"):
         table.add_column(col, justify="left" if col in ("§", "quantity", "unit") else "right")
     for c in misses:
+        other = c.get("ramair_9dof")
         table.add_row(
             Text(c["section"]),
             Text(c["quantity"]),
             f"{c['reference']:.4g}",
             f"{c['ramair']:.4g}",
+            "" if other is None else f"{other:.4g}" + ("" if c["within_9dof"] else " ✗"),
             Text(c["unit"]),
         )
+    flown = [c for c in result.claims if c.get("within_9dof") is not None]
     show(
         table,
-        f"{result.within} of {len(result.claims)} claims within their band; "
+        f"{result.within} of {len(result.claims)} claims within their band; of the "
+        f"{len(flown)} flown in the dynamics, {sum(c['within'] for c in flown)} with the 6-DOF "
+        f"and {sum(c['within_9dof'] for c in flown)} with the 9-DOF (✗: outside); "
         f"{len(result.figures)} figures; {result.seconds:.0f} s. Open {result.index}",
     )
 

@@ -281,7 +281,7 @@ def turn_cmd(
         from ramair.dynamics.turn import FlownTurn, flown_turn
 
         result = flown_turn(system, math.radians(asym_deg), max(altitude, 0.0), model=model)
-        quantities, heading = FlownTurn.QUANTITIES, f"Turn flown in the {model.upper()}"
+        quantities, heading = FlownTurn.QUANTITIES, f"Turn flown in the {model[0]}-DOF"
     data = result.to_dict()
     if json_out:
         print_json(data)

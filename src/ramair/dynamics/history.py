@@ -48,8 +48,9 @@ def columns(history: TimeHistory, k: int = 0) -> dict[str, np.ndarray]:
     payload's position and speeds: u horizontal, w vertical positive down; the 9-DOF's
     also its payload's angles to the canopy, TWO_BODY_COLUMNS)."""
     s = history.states[k]
-    mu = history.model.system.rigging.angle
     r_p, v_payload = history.model.payload_body(s)
+    # the payload angle θ: of the line from C to the payload, Θ + μ when rigid
+    line = np.arctan2(r_p[:, 0], r_p[:, 2])
     rot = body_to_ned(s[:, S6.PHI], s[:, S6.THETA], s[:, S6.PSI])
     v_body = s[:, S6.U : S6.W + 1]
     # air-relative velocity of the canopy, body axes (α and γ are through the air)
@@ -68,7 +69,7 @@ def columns(history: TimeHistory, k: int = 0) -> dict[str, np.ndarray]:
         "u": np.hypot(vn_p[:, 0], vn_p[:, 1]),
         "w": vn_p[:, 2],
         "alpha_deg": np.degrees(alpha),
-        "theta_deg": np.degrees(s[:, S6.THETA] + mu),
+        "theta_deg": np.degrees(s[:, S6.THETA] + line),
         "gamma_deg": np.degrees(np.arctan2(va_ned[:, 2], np.hypot(va_ned[:, 0], va_ned[:, 1]))),
         "brake_left_deg": np.degrees(history.brakes[k, :, 0]),
         "brake_right_deg": np.degrees(history.brakes[k, :, 1]),

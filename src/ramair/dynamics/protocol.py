@@ -88,3 +88,20 @@ def build_model(
         apparent_masses=apparent_masses or DEFAULT_APPARENT_MASSES,
         aero=aero,
     )
+
+
+def layout_tables() -> str:
+    """The state and parameter layouts of every model as Markdown: the tables of
+    docs/dynamics.md ("State and parameter layouts"), generated from the declarations."""
+    from ramair.dynamics.eom import RIGID_PARAMS, RIGID_STATE
+    from ramair.dynamics.two_body import TWO_BODY_PARAMS, TWO_BODY_STATE
+
+    parts = []
+    for title, layout in (
+        ("6-DOF state", RIGID_STATE),
+        ("9-DOF state", TWO_BODY_STATE),
+        ("6-DOF parameters", RIGID_PARAMS),
+        ("9-DOF parameters", TWO_BODY_PARAMS),
+    ):
+        parts.append(f"#### {title} ({layout.size} floats)\n\n{layout.markdown()}\n")
+    return "\n".join(parts)
