@@ -41,6 +41,9 @@ ModelOption = Annotated[
 ]
 
 
+MODEL_NAMES = {"6dof": "6-DOF", "9dof": "9-DOF"}
+
+
 def _check_model(model: str | None) -> None:
     from ramair.dynamics.protocol import MODELS
 
@@ -125,7 +128,9 @@ def simulate_cmd(
             tmp["csv"], [{k: float(cols[k][i]) for k in sc.outputs} for i in np.flatnonzero(ok)]
         )
         plots().save_figure(
-            plots().time_history_figure({k: v[ok] for k, v in cols.items()}, sc.name),
+            plots().time_history_figure(
+                {k: v[ok] for k, v in cols.items()}, f"{sc.name} ({MODEL_NAMES[sc.model]})"
+            ),
             tmp["png"],
         )
     data = {
@@ -142,7 +147,9 @@ def simulate_cmd(
         return
     show(
         quantity_table(
-            f"{sc.name} ({sc.model}) — {fig.status}", fig.to_dict(), KeyFigures.QUANTITIES
+            f"{sc.name} ({MODEL_NAMES[sc.model]}) — {fig.status}",
+            fig.to_dict(),
+            KeyFigures.QUANTITIES,
         ),
         f"time history: {csv_file}; plot: {png_file}",
     )
