@@ -291,3 +291,29 @@ def test_the_docs_hold_the_declared_layouts():
         assert RIGID_PARAMS.index[name] == TWO_BODY_PARAMS.index[name] == AERO_PARAMS.index[name]
     assert P6.MINV_L + 6 == RIGID_PARAMS.size
     assert S9.R_P + 1 == 18 and S9.THETA == S6.THETA
+
+
+def test_in_a_uniform_wind_the_glide_through_the_air_is_the_same(small):
+    """Wind moves the whole system and nothing else: started in its equilibrium in a
+    uniform 6 m/s wind, the 9-DOF keeps its air-relative glide and drifts with the air;
+    its relative rates are the difference of the payload's and the canopy's."""
+    from ramair.atmosphere import density
+    from ramair.environment import Environment
+    from ramair.wind import WindProfile
+
+    env = Environment(atmosphere=UniformAir(float(density(400.0))), ground=-1000.0)
+    model = TwoBodyModel.from_system(small, 400.0, environment=env)
+    wind = np.array([5.0, -3.3, 0.0])
+    calm, _ = model.equilibrium(0.0, 400.0)
+    x0, _ = model.equilibrium(0.0, 400.0, wind=wind)
+    profile = WindProfile(np.array([0.0, 1000.0]), np.array([wind, wind]))
+    h = simulate(model, x0, 30.0, dt=0.02, wind=profile, record_every=25)
+    c = columns(h)
+    assert np.max(np.abs(c["V"] / np.hypot(calm[S9.U], calm[S9.W]) - 1.0)) < 1e-6
+    assert np.max(np.abs(c["theta_r_deg"] - np.degrees(calm[S9.THETA_R]))) < 1e-5
+    drift = h.states[0][-1, S9.X : S9.Y + 1] - h.states[0][0, S9.X : S9.Y + 1]
+    glide = np.hypot(calm[S9.U], calm[S9.W]) * np.cos(
+        np.arctan2(calm[S9.W], calm[S9.U]) - calm[S9.THETA]
+    )
+    assert drift == pytest.approx(np.array([glide, 0.0]) * 30.0 + wind[:2] * 30.0, abs=0.01)
+    assert np.max(np.abs(c["q_rel_deg_s"])) < 1e-6

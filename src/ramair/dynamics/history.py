@@ -32,8 +32,16 @@ COLUMNS = (
     "canopy_h",
     "V",
 )
-#: The 9-DOF's columns beside them: the payload's angles to the canopy.
-TWO_BODY_COLUMNS = ("phi_r_deg", "theta_r_deg", "psi_r_deg")
+#: The 9-DOF's columns beside them: the payload's angles to the canopy (3-2-1), and its
+#: rates relative to the canopy's, payload axes.
+TWO_BODY_COLUMNS = (
+    "phi_r_deg",
+    "theta_r_deg",
+    "psi_r_deg",
+    "p_rel_deg_s",
+    "q_rel_deg_s",
+    "r_rel_deg_s",
+)
 
 
 def canopy_velocity_ned(states: np.ndarray) -> np.ndarray:
@@ -81,12 +89,25 @@ def columns(history: TimeHistory, k: int = 0) -> dict[str, np.ndarray]:
         "canopy_h": -s[:, S6.Z],
         "V": np.linalg.norm(v_air, axis=1),
     }
-    layout = history.model.state_layout
-    for name in TWO_BODY_COLUMNS:
-        slot = name.removesuffix("_deg").upper()
-        if slot in layout.index.__members__:
-            out[name] = np.degrees(s[:, layout.index[slot]])
+    out.update(relative_columns(history.model, s))
     return out
+
+
+def relative_columns(model, s: np.ndarray) -> dict[str, np.ndarray]:
+    """TWO_BODY_COLUMNS of a 9-DOF's states (n, 18); nothing for a model without them."""
+    index = model.state_layout.index
+    if "THETA_R" not in index.__members__:
+        return {}
+    angles = s[:, index.PHI_R : index.PSI_R + 1]
+    # T (canopy → payload axes) is the transpose of body_to_ned of the relative angles
+    t_pb = body_to_ned(angles[:, 0], angles[:, 1], angles[:, 2])
+    canopy = np.einsum("nji,nj->ni", t_pb, s[:, S6.P : S6.R + 1])
+    rel = s[:, index.P_P : index.R_P + 1] - canopy
+    names = TWO_BODY_COLUMNS
+    return {
+        **{n: np.degrees(angles[:, k]) for k, n in enumerate(names[:3])},
+        **{n: np.degrees(rel[:, k]) for k, n in enumerate(names[3:])},
+    }
 
 
 @dataclass(frozen=True)
