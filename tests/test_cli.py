@@ -277,3 +277,13 @@ def test_scenario_outputs_choose_the_columns(tmp_path):
     scen.write_text(f'system = "{example("small-36m2")}"\nduration = 5.0\noutputs = ["zz"]\n')
     result = ramair("simulate", scen, "--out", tmp_path / "o")
     assert result.returncode == 2 and "outputs = 'zz'" in result.stderr
+
+
+def test_a_subnormal_polar_step_is_refused_not_crashed():
+    """--alpha-step-deg 5e-324 over a span of 0 to 30°: the count of angles overflows a
+    float; the command refuses it with exit 2 (found by the options fuzz)."""
+    result = run_cli(
+        "polar", example("small-36m2"), "--alpha-max-deg", "0", "--alpha-step-deg", "5e-324"
+    )
+    assert result.exit_code == 2
+    assert "--alpha-step-deg" in result.stderr and "too many angles" in result.stderr

@@ -72,13 +72,15 @@ def polar_cmd(
         raise InputError("--alpha-step-deg", alpha_step_deg, "must be > 0 and at most 180")
     if not alpha_max_deg >= alpha_min_deg:
         raise InputError("--alpha-max-deg", alpha_max_deg, "must be >= --alpha-min-deg")
-    n = math.floor((alpha_max_deg - alpha_min_deg) / alpha_step_deg + 1e-9) + 1
-    if n > MAX_POLAR_POINTS:
+    span = (alpha_max_deg - alpha_min_deg) / alpha_step_deg  # inf for a subnormal step
+    if not span < MAX_POLAR_POINTS:
+        many = f"{math.floor(span + 1e-9) + 1:,}" if math.isfinite(span) else "too many"
         raise InputError(
             "--alpha-step-deg",
             alpha_step_deg,
-            f"gives {n:,} angles; at most {MAX_POLAR_POINTS:,} (take a larger step)",
+            f"gives {many} angles; at most {MAX_POLAR_POINTS:,} (take a larger step)",
         )
+    n = math.floor(span + 1e-9) + 1
     system = load(file)
     check_outputs(inputs_of(file, system), csv=csv_path)
     alpha = np.radians(alpha_min_deg + alpha_step_deg * np.arange(n))
