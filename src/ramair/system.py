@@ -395,7 +395,7 @@ class Joint(_Validated):
     PAYLOAD_DENSITY); riser_length: confluence point J to the top of the payload, m;
     riser_spread: the risers' spacing at the payload, m (default: its size); stiffnesses
     (N·m/rad) and dampings (N·m·s/rad) about the relative roll, pitch and yaw; each left out
-    takes its default of `ramair.dynamics.model.joint_defaults`.
+    takes its default (`ramair.dynamics.model.JointProperties.of`).
     """
 
     SECTION = "joint"

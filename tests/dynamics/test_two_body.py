@@ -235,7 +235,7 @@ def test_a_scenario_flies_the_9dof_with_its_relative_angles(tmp_path):
     path = tmp_path / "flare-9.toml"
     path.write_text(text.replace('system = "../', f'system = "{EXAMPLES}/'))
     sc = load_scenario(path)
-    assert sc.model == "9dof" and "theta_r_deg" in sc.outputs
+    assert sc.model == "9dof" and "theta_r_deg" in sc.columns
     result = run_cli("simulate", path, "--out", tmp_path / "out", "--json")
     assert result.exit_code == 0, result.stdout
     import json
@@ -317,3 +317,85 @@ def test_in_a_uniform_wind_the_glide_through_the_air_is_the_same(small):
     )
     assert drift == pytest.approx(np.array([glide, 0.0]) * 30.0 + wind[:2] * 30.0, abs=0.01)
     assert np.max(np.abs(c["q_rel_deg_s"])) < 1e-6
+
+
+def test_simulate_model_chooses_the_columns(tmp_path):
+    """`simulate --model 9dof` on a scenario that names no outputs writes the 9-DOF's
+    columns too; `--model 6dof` on one whose outputs are the 9-DOF's is refused, naming
+    --model, and writes nothing."""
+    import csv
+    import json
+
+    from tests.conftest import run_cli
+
+    flare = EXAMPLES / "scenarios" / "flare-small.toml"
+    text = flare.read_text().replace('system = "../', f'system = "{EXAMPLES}/')
+    text = "\n".join(line for line in text.splitlines() if not line.startswith("outputs"))
+    path = tmp_path / "flare.toml"
+    path.write_text(text)
+    result = run_cli("simulate", path, "--model", "9dof", "--out", tmp_path / "a", "--json")
+    assert result.exit_code == 0, result.stdout
+    header = next(csv.reader(open(json.loads(result.stdout)["csv"])))
+    assert {"theta_r_deg", "psi_r_deg", "q_rel_deg_s"} <= set(header)
+    path.write_text(
+        text.replace(
+            "duration = ", 'model = "9dof"\noutputs = ["t", "theta_r_deg"]\nduration = ', 1
+        )
+    )
+    bad = run_cli("simulate", path, "--model", "6dof", "--out", tmp_path / "b")
+    assert bad.exit_code == 2
+    assert "--model" in bad.stderr and "theta_r_deg" in bad.stderr
+    assert not (tmp_path / "b").exists()
+
+
+def test_the_models_refuse_what_is_not_theirs(small, rigid, two_body):
+    """A state of the other model's length, the other model's equilibrium, a confluence
+    above half the line length (naming the field that makes it so), and a mass matrix that
+    is not positive definite are refused, not flown."""
+    from ramair.dynamics.equilibrium import trimmed_state, two_body_state
+    from ramair.errors import AnalysisError, InputError
+
+    x6, _ = rigid.equilibrium(0.0, 400.0)
+    with pytest.raises(InputError, match="18 floats of the 9dof"):
+        two_body.state_derivative(x6)
+    with pytest.raises(InputError, match="6dof"):
+        trimmed_state(two_body, 0.0, 400.0)
+    with pytest.raises(InputError, match="9dof"):
+        two_body_state(rigid, 0.0, 400.0)
+    big = dataclasses.replace(small, joint=dataclasses.replace(small.joint, payload_size=8.0))
+    with pytest.raises(InputError, match=r"joint\.payload_size"):
+        TwoBodyModel.from_system(big, 400.0)
+    prm = two_body.params.copy()
+    prm[P9.IPY] = -50.0  # a payload of negative inertia
+    with pytest.raises(AnalysisError, match="positive definite"):
+        dataclasses.replace(two_body, params=prm)
+
+
+def test_a_copy_with_changed_parameters_carries_its_own_mass_blocks(two_body):
+    """dataclasses.replace with a heavier payload: the derived blocks (the payload's inertia
+    about J and the canopy block's m_p J_cᵀJ_c) follow, so the copy flies as one built so."""
+    prm = two_body.params.copy()
+    prm[P9.MP] *= 1.5
+    heavier = dataclasses.replace(two_body, params=prm)
+    d = np.hypot(prm[P9.DX], prm[P9.DZ])
+    assert heavier.params[P9.IJ + 4] == pytest.approx(prm[P9.IPY] + prm[P9.MP] * d * d)
+    assert heavier.params[P9.ACC1] == pytest.approx(
+        two_body.params[P9.ACC1] + 0.5 * two_body.params[P9.MP]
+    )
+
+
+def test_a_free_axis_is_a_neutral_mode(small):
+    """A joint with neither springs nor dampers leaves the riser twist free: its root is
+    zero, reported once as neutral, not as a mode with a damping ratio of −1; gravity
+    still swings the payload in pitch and roll."""
+    joint = dataclasses.replace(
+        JointProperties.of(small), stiffness=(0.0, 0.0, 0.0), damping=(0.0, 0.0, 0.0)
+    )
+    r = modes(TwoBodyModel.from_system(small, 400.0, joint=joint))
+    neutral = [m for m in r.modes if m.name.endswith("(neutral)")]
+    assert [m.name for m in neutral] == ["payload yaw (neutral)"]
+    assert neutral[0].eigenvalue == 0 and neutral[0].damping_ratio == 0.0
+    # faster than the pendulum hung from a fixed J would swing: the light canopy recoils
+    m, d, i_p = small.payload.mass, joint.confluence_height, joint.payload_inertia[1]
+    fixed = np.sqrt(m * G0 * d / (m * d * d + i_p))
+    assert abs(r.named("payload pitch").eigenvalue.imag) > fixed

@@ -75,6 +75,12 @@ def _contract(options: Mapping[str, str] | None) -> Iterator[None]:
         fail(f"{exc}", FAILED)
     except MemoryError:
         fail("out of memory: ask for fewer points, steps or trajectories", FAILED)
+    except BrokenPipeError:
+        # the reader of stdout stopped reading (`ramair … | head`): not ramair's error; stop
+        # quietly, with stdout pointed at /dev/null so that the exit's flush cannot fail too
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        raise typer.Exit(FAILED) from None
     except Exception as exc:
         # Typer's own exits and usage errors pass through: it reports them itself.
         if type(exc).__module__.split(".")[0] in ("typer", "click") or os.environ.get(

@@ -29,15 +29,22 @@ from ramair.cli.common import (
 from ramair.errors import AnalysisError, InputError
 from ramair.files import check_output_folder
 
-ModelOption = Annotated[
+MODELS_HELP = (
+    "6dof: canopy, lines and payload as one rigid body; 9dof: canopy and payload as two "
+    "bodies joined at the riser confluence (relative roll, pitch and yaw; the system "
+    "file's [joint] table)."
+)
+ScenarioModel = Annotated[
     str | None,
     typer.Option(
         "--model",
-        help="6dof: canopy, lines and payload as one rigid body; 9dof: canopy and payload "
-        "as two bodies joined at the riser confluence (relative roll, pitch and yaw; the "
-        "system file's [joint] table). simulate: default the scenario's model.",
+        help=f"{MODELS_HELP} Default: the scenario's `model` (6dof if it names none).",
         metavar="6dof|9dof",
     ),
+]
+SystemModel = Annotated[
+    str,
+    typer.Option("--model", help=MODELS_HELP, metavar="6dof|9dof"),
 ]
 
 
@@ -73,7 +80,7 @@ def simulate_cmd(
             "and .png, for diagnosis (exit status 1 all the same).",
         ),
     ] = False,
-    model: ModelOption = None,
+    model: ScenarioModel = None,
     json_out: JsonFlag = False,
 ) -> None:
     """Fly a scenario in the 6-DOF or the 9-DOF (§7–8): time history, plot, key figures.
@@ -82,7 +89,6 @@ def simulate_cmd(
     too large for the system's fastest mode is refused before the run. A run that diverges
     writes nothing (see --keep-partial) and exits with status 1.
     """
-    import dataclasses
 
     import numpy as np
 
@@ -94,11 +100,8 @@ def simulate_cmd(
     _check_model(model)
     check_output_folder(out_dir, "--out")
     sc = load_scenario(scenario)
-    if model is not None and model != sc.model:
-        from ramair.dynamics.history import COLUMNS
-
-        outputs = sc.outputs if model == "9dof" else tuple(c for c in sc.outputs if c in COLUMNS)
-        sc = dataclasses.replace(sc, model=model, outputs=outputs)
+    if model is not None:
+        sc = sc.with_model(model, "--model")
     warn(sc.system.warnings())
     for suffix in ("", ".partial"):
         for ext in (".csv", ".png"):
@@ -125,7 +128,7 @@ def simulate_cmd(
     out_dir.mkdir(parents=True, exist_ok=True)
     with atomic_paths({"csv": csv_file, "png": png_file}) as tmp:
         write_csv(
-            tmp["csv"], [{k: float(cols[k][i]) for k in sc.outputs} for i in np.flatnonzero(ok)]
+            tmp["csv"], [{k: float(cols[k][i]) for k in sc.columns} for i in np.flatnonzero(ok)]
         )
         plots().save_figure(
             plots().time_history_figure(
@@ -133,9 +136,16 @@ def simulate_cmd(
             ),
             tmp["png"],
         )
+    from ramair.dynamics.equilibrium import equilibrium_offset
+
+    # the model's own equilibrium glide beside the §6 trim (calm air: the same through the air)
+    offset = equilibrium_offset(
+        history.model, *history.model.equilibrium(sc.initial_brakes, sc.altitude)
+    ).to_dict()
     data = {
         "scenario": sc.name,
         "model": sc.model,
+        "equilibrium": offset,
         "csv": str(csv_file),
         "plot": str(png_file),
         **fig.to_dict(),
@@ -150,6 +160,15 @@ def simulate_cmd(
             f"{sc.name} ({MODEL_NAMES[sc.model]}) — {fig.status}",
             fig.to_dict(),
             KeyFigures.QUANTITIES,
+        ),
+        f"started in the {MODEL_NAMES[sc.model]}'s equilibrium glide: V {offset['V']:.3f} m/s, "
+        f"α {offset['alpha_deg']:.2f}°, γ {offset['gamma_deg']:.2f}° (the §6 trim: "
+        f"{offset['V_trim']:.3f} m/s, {offset['alpha_trim_deg']:.2f}°, "
+        f"{offset['gamma_trim_deg']:.2f}°)"
+        + (
+            f"; payload {round(offset['theta_r_deg'], 2) + 0.0:.2f}° to the canopy"
+            if sc.model == "9dof"
+            else ""
         ),
         f"time history: {csv_file}; plot: {png_file}",
     )
@@ -172,7 +191,7 @@ def modes_cmd(
             "§7 runs fly (glide, trim and brakes default to sea level).",
         ),
     ] = 400.0,
-    model: ModelOption = None,
+    model: SystemModel = "6dof",
     json_out: JsonFlag = False,
 ) -> None:
     """Linear modes about the equilibrium glide: period, damping, time to half (§7–8); the
@@ -188,7 +207,7 @@ def modes_cmd(
     dynamics = build_model(system, model or DEFAULT_MODEL, altitude)
     brake = math.radians(brakes_deg)
     result = linear_modes(dynamics, brake, altitude)
-    offset = equilibrium_offset(dynamics, *dynamics.equilibrium(brake, altitude))
+    offset = equilibrium_offset(dynamics, result.state, result.trim)
     data = {"model": dynamics.name, **result.to_dict(), "equilibrium": offset.to_dict()}
     finite(data)
     if json_out:
@@ -197,16 +216,20 @@ def modes_cmd(
     show(
         rows_table(
             title(
-                system.name, f"Modes at brakes {brakes_deg:g}°, {altitude:g} m ({dynamics.name})"
+                system.name,
+                f"Modes at brakes {brakes_deg:g}°, {altitude:g} m ({MODEL_NAMES[dynamics.name]})",
             ),
             [m.to_row() for m in result.modes],
             Mode.COLUMNS,
         )
     )
+    rows = EquilibriumOffset.QUANTITIES
+    if dynamics.name == "6dof":  # one body: no payload angle to the canopy
+        rows = tuple(q for q in rows if q.key != "theta_r_deg")
     show(
         quantity_table(
-            "Its equilibrium glide beside the §6 trim",
+            f"The {MODEL_NAMES[dynamics.name]}'s equilibrium glide against the §6 trim",
             offset.to_dict(),
-            EquilibriumOffset.QUANTITIES,
+            rows,
         )
     )

@@ -19,7 +19,7 @@ import numpy as np
 from ramair.dynamics.eom import S6
 from ramair.dynamics.model import DynamicsModel, TwoBodyModel
 from ramair.dynamics.two_body import S9
-from ramair.errors import AnalysisError
+from ramair.errors import AnalysisError, InputError
 from ramair.frames import body_to_ned
 from ramair.quantities import Quantity, quantity
 from ramair.steady.trim import TrimResult, trim
@@ -48,6 +48,7 @@ def trimmed_state(
     """The equilibrium glide of `model` at symmetric brakes `brake` (rad), its canopy
     quarter chord at `altitude` (m), flying towards `heading` (rad) in a uniform `wind`
     (NED, m/s; the air-relative glide is the same). Returns the state and the §6 trim."""
+    _require(model, DynamicsModel)
     t = trim(model.system, brake, altitude, aero=model.aero)
     w = np.zeros(3) if wind is None else np.asarray(wind, dtype=float)
 
@@ -72,6 +73,7 @@ def two_body_state(
     """The equilibrium glide of the 9-DOF `model` (arguments as `trimmed_state`'s): the
     canopy's (V, α, Θ) and the payload's relative pitch θ_r with the accelerations zero.
     Returns the state and the §6 trim it started from."""
+    _require(model, TwoBodyModel)
     t = trim(model.system, brake, altitude, aero=model.aero)
     w = np.zeros(3) if wind is None else np.asarray(wind, dtype=float)
 
@@ -86,6 +88,13 @@ def two_body_state(
     z0 = [t.V, t.alpha, t.alpha - t.gamma, 0.0]
     z = _newton(model, state, (S9.U, S9.W, S9.Q, S9.Q_P), z0, brake, w)
     return state(z), t
+
+
+def _require(model, cls) -> None:
+    if not isinstance(model, cls):
+        raise InputError(
+            "model", model.name, f"this equilibrium is the {cls.name}'s: use model.equilibrium"
+        )
 
 
 def _newton(model, state, rows, z0, brake, wind) -> np.ndarray:
@@ -130,7 +139,6 @@ class EquilibriumOffset:
     theta_r: float
 
     QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
-        quantity("model", "model"),
         quantity("V", "speed V, equilibrium", "m/s", 3),
         quantity("V_trim", "speed V, §6 trim", "m/s", 3),
         quantity("alpha_deg", "incidence α, equilibrium", "deg", 2),
@@ -149,7 +157,7 @@ class EquilibriumOffset:
             "alpha_trim_deg": math.degrees(self.alpha_trim),
             "gamma_deg": math.degrees(self.gamma),
             "gamma_trim_deg": math.degrees(self.gamma_trim),
-            "theta_r_deg": math.degrees(self.theta_r),
+            "theta_r_deg": round(math.degrees(self.theta_r), 9) + 0.0,  # no "-0.00"
         }
 
 

@@ -12,7 +12,8 @@ Controls are piecewise-linear brake histories per trajectory (breakpoint tables)
 controller that reads the states is served by advancing in chunks and rewriting the tables
 between chunks (see `simulate`). The wind is a steady profile against altitude plus gusts.
 Each trajectory stops, keeping its history, when its payload reaches the ground, its state
-stops being finite, or it tumbles (|Θ| or |φ| beyond 80°), with a status code saying which.
+stops being finite, or it tumbles (|Θ| or |φ| beyond 80°, or the 9-DOF's |θ_r|), with a status
+code saying which.
 """
 
 from __future__ import annotations
@@ -38,7 +39,8 @@ STATUS_TEXT = {
     RUNNING: "ran to the end",
     GROUND: "payload reached the ground",
     NOT_FINITE: "the state stopped being finite (the simulation diverged)",
-    TUMBLING: "the system tumbled: pitch or roll attitude beyond 80°",
+    TUMBLING: "the system tumbled: pitch or roll attitude beyond 80°, or the payload swung "
+    "beyond 80° to the canopy",
 }
 
 

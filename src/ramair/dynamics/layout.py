@@ -13,6 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import IntEnum
 
+import numpy as np
+
 
 @dataclass(frozen=True)
 class Slot:
@@ -51,9 +53,8 @@ class Layout:
                 return s
         raise KeyError(name)
 
-    def zeros(self):
-        import numpy as np
-
+    def zeros(self) -> np.ndarray:
+        """A vector of the layout's size, zeros."""
         return np.zeros(self.size)
 
     def markdown(self) -> str:

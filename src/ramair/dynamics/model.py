@@ -283,6 +283,14 @@ class _Model:
         """The state derivative of one state (for linearisation and tests). wind: air
         velocity (m/s, NED); wind_rate: its rate at a fixed point (m/s²); wind_gradient:
         its gradient with altitude (1/s)."""
+        state = np.asarray(state, dtype=float)
+        if state.shape != (self.state_layout.size,):
+            raise InputError(
+                "state",
+                state.shape,
+                f"must be {self.state_layout.size} floats of the {self.name} "
+                f"({self.state_layout.name})",
+            )
         out = np.empty(self.state_layout.size)
 
         def vec(a):
@@ -290,7 +298,7 @@ class _Model:
 
         kernel = derivative if self.kind == RIGID else two_body_derivative
         kernel(
-            np.asarray(state, dtype=float),
+            state,
             float(brake_left),
             float(brake_right),
             vec(wind),
@@ -447,8 +455,11 @@ class TwoBodyModel(_Model):
     joint: JointProperties | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
+        # Derived parameters follow what they are made of, also in a copy given changed
+        # parameters (dataclasses.replace): the mass matrix's blocks, the payload flag.
         prm = np.array(self.params, dtype=float)
         self._payload_fixed(prm)
+        two_body_mass_blocks(prm, self.rho_table)
         object.__setattr__(self, "params", prm)
 
     @classmethod
@@ -469,12 +480,16 @@ class TwoBodyModel(_Model):
         )
         joint = joint or JointProperties.of(system)
         if not joint.confluence_height <= 0.5 * system.line_length:
+            # name the part of the height that is the larger: half the payload, or the risers
+            size_rules = 0.5 * joint.payload_size >= system.joint.riser_length
+            field_name = "joint.payload_size" if size_rules else "joint.riser_length"
             raise InputError(
-                "joint.riser_length",
-                system.joint.riser_length,
-                f"puts the confluence {joint.confluence_height:.2f} m above the payload's "
-                f"centre: the 9-DOF needs at most half the line length, "
-                f"{0.5 * system.line_length:.2f} m",
+                field_name,
+                joint.payload_size if size_rules else system.joint.riser_length,
+                f"puts the confluence (half the payload's size {joint.payload_size:.2f} m and "
+                f"the riser length {system.joint.riser_length:.2f} m) "
+                f"{joint.confluence_height:.2f} m above the payload's centre: the 9-DOF needs "
+                f"at most half the line length, {0.5 * system.line_length:.2f} m",
             )
         prm, added = built.params, built.added
         m_p, m_c = system.payload.mass, system.canopy.mass
@@ -484,23 +499,14 @@ class TwoBodyModel(_Model):
         prm[P9.MP], prm[P9.MC], prm[P9.MAIR] = m_p, m_c, added.enclosed_mass
         prm[P9.ICX], prm[P9.ICY], prm[P9.ICZ] = fabric
         prm[P9.IAIRX], prm[P9.IAIRY], prm[P9.IAIRZ] = added.enclosed_inertia
-        pull = payload_pull(system, built.aero, altitude, environment)
+        pull = payload_pull(system, built.aero, altitude)
         r_jp = d * pull
         r_cj = R * np.array([np.sin(mu), 0.0, np.cos(mu)]) - r_jp
         prm[P9.JX], prm[P9.JZ] = r_cj[0], r_cj[2]
         prm[P9.DX], prm[P9.DZ] = r_jp[0], r_jp[2]
         prm[P9.IPX], prm[P9.IPY], prm[P9.IPZ] = joint.payload_inertia
-        about_j = np.diag(joint.payload_inertia) + m_p * (
-            r_jp @ r_jp * np.eye(3) - np.outer(r_jp, r_jp)
-        )
-        prm[P9.IJ : P9.IJ + 9] = about_j.ravel()
         prm[P9.K_ROLL], prm[P9.K_PITCH], prm[P9.K_YAW] = joint.stiffness
         prm[P9.C_ROLL], prm[P9.C_PITCH], prm[P9.C_YAW] = joint.damping
-        canopy = canopy_mass_matrix(prm, built.apparent_matrix, fabric, added, 1.0)
-        rho_part = canopy_mass_matrix(prm, built.apparent_matrix, fabric, added, 2.0) - canopy
-        jc = np.hstack([np.eye(3), -_skew(r_cj)])
-        prm[P9.ACC1 : P9.ACC1 + 36] = (canopy + m_p * jc.T @ jc).ravel()
-        prm[P9.ACCR : P9.ACCR + 36] = rho_part.ravel()
         return cls(**cls._fields(system, built, altitude, apparent_masses), joint=joint)
 
     def payload_body(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -518,15 +524,15 @@ class TwoBodyModel(_Model):
         return r_cj + r_jp, v
 
     def equilibrium(self, brake=0.0, altitude=0.0, heading=0.0, wind=None):
-        """The steady glide of the 9-DOF: (state, the §6 trim it was refined from)."""
+        """The steady glide of the 9-DOF: (state, the §6 trim it was refined from). At zero
+        brakes it is the trim's; braked, the payload hangs off its rigged place (the
+        confluence is set for the unbraked glide, `payload_pull`)."""
         from ramair.dynamics.equilibrium import two_body_state
 
         return two_body_state(self, brake, altitude, heading, wind)
 
 
-def payload_pull(
-    system: System, aero: AeroModel, altitude: float, environment: Environment | None
-) -> np.ndarray:
+def payload_pull(system: System, aero: AeroModel, altitude: float) -> np.ndarray:
     """The direction (unit, canopy body axes, pointing down from the confluence point) of
     the payload's pull on the lines in the §6 trimmed glide at `altitude`: its weight and
     its drag and lift. The 9-DOF puts the confluence point on this line through the
@@ -535,10 +541,9 @@ def payload_pull(
     the payload — and its glide is theirs (docs/dynamics.md)."""
     from ramair.steady.trim import trim
 
-    env = environment or Environment()
     t = trim(system, 0.0, altitude, aero=aero)
     theta = t.alpha - t.gamma
-    rho = float(env.density(altitude))
+    rho = float(t.density)  # the trim's own: its speed and density carry the weight
     coeff = aero.coefficients(t.alpha, 0.0).payload
     q_s = 0.5 * rho * t.V**2 * system.canopy.area
     ca, sa = np.cos(t.alpha), np.sin(t.alpha)
@@ -549,15 +554,50 @@ def payload_pull(
     return force / np.linalg.norm(force)
 
 
-def canopy_mass_matrix(prm, apparent: np.ndarray, fabric, added: ApparentMass, scale: float):
-    """The 9-DOF canopy body's 6 × 6 mass matrix about C at density ratio `scale`: fabric
-    and enclosed air at C, the apparent masses."""
+def canopy_mass_matrix(prm: np.ndarray, scale: float) -> np.ndarray:
+    """The 9-DOF canopy body's 6 × 6 mass matrix about C at density ratio `scale` (kg,
+    kg·m, kg·m²): fabric and enclosed air at C, the apparent masses."""
     m = prm[P9.MC] + prm[P9.MAIR] * scale
-    M = apparent * scale
+    M = prm[PA.AM : PA.AM + 36].reshape(6, 6) * scale
     M[[0, 1, 2], [0, 1, 2]] += m
-    for i in range(3):
-        M[3 + i, 3 + i] += fabric[i] + added.enclosed_inertia[i] * scale
+    M[3, 3] += prm[P9.ICX] + prm[P9.IAIRX] * scale
+    M[4, 4] += prm[P9.ICY] + prm[P9.IAIRY] * scale
+    M[5, 5] += prm[P9.ICZ] + prm[P9.IAIRZ] * scale
     return M
+
+
+def two_body_mass_blocks(prm: np.ndarray, rho_table: np.ndarray) -> None:
+    """Fill the 9-DOF's constant mass-matrix blocks into `prm` from its masses and geometry:
+    the canopy block M_c(s) + m_p J_cᵀJ_c at s = 1 and per unit s (ACC1, ACCR) and the
+    payload's inertia about J (IJ); and refuse a matrix that is not positive definite
+    (checked with the payload at its rigged place, at the reference density and at the
+    thinnest and densest air of the density table)."""
+    m_p = prm[P9.MP]
+    r_cj = np.array([prm[P9.JX], 0.0, prm[P9.JZ]])
+    r_jp = np.array([prm[P9.DX], 0.0, prm[P9.DZ]])
+    about_j = np.diag([prm[P9.IPX], prm[P9.IPY], prm[P9.IPZ]]) + m_p * (
+        r_jp @ r_jp * np.eye(3) - np.outer(r_jp, r_jp)
+    )
+    prm[P9.IJ : P9.IJ + 9] = about_j.ravel()
+    canopy = canopy_mass_matrix(prm, 1.0)
+    jc = np.hstack([np.eye(3), -_skew(r_cj)])
+    prm[P9.ACC1 : P9.ACC1 + 36] = (canopy + m_p * jc.T @ jc).ravel()
+    prm[P9.ACCR : P9.ACCR + 36] = (canopy_mass_matrix(prm, 2.0) - canopy).ravel()
+    jp = np.column_stack([np.cross(e, r_jp) for e in np.eye(3)])  # J_p at T = I
+    coupling = m_p * np.vstack([jp, _skew(r_cj) @ jp])
+    for rho in (prm[PA.RHO_REF], float(np.min(rho_table)), float(np.max(rho_table))):
+        s = rho / prm[PA.RHO_REF]
+        block = (prm[P9.ACC1 : P9.ACC1 + 36] + (s - 1.0) * prm[P9.ACCR : P9.ACCR + 36]).reshape(
+            6, 6
+        )
+        full = np.block([[block, coupling], [coupling.T, about_j]])
+        try:
+            np.linalg.cholesky(full)
+        except np.linalg.LinAlgError:
+            raise AnalysisError(
+                f"the 9-DOF's mass matrix is not positive definite at {rho:.3g} kg/m³: "
+                "check the masses, the payload's inertia and the apparent masses"
+            ) from None
 
 
 def mass_matrix(prm: np.ndarray, scale: float) -> np.ndarray:

@@ -42,6 +42,7 @@ from ramair.dynamics.protocol import Dynamics
 from ramair.dynamics.two_body import P9, S9
 from ramair.errors import InputError
 from ramair.quantities import Quantity, quantity
+from ramair.steady.trim import TrimResult
 
 #: The dynamic states of the 6-DOF (position and heading are ignorable), by set.
 LONGITUDINAL = (S6.THETA, S6.U, S6.W, S6.Q)
@@ -110,10 +111,14 @@ class Mode:
 
 @dataclass(frozen=True)
 class ModesResult:
+    """The named modes, the Jacobian over the dynamic states, the equilibrium state they
+    are taken about and the §6 trim it was refined from."""
+
     modes: tuple[Mode, ...]
     jacobian: np.ndarray
     state: np.ndarray
     brake: float
+    trim: TrimResult | None = None
 
     def named(self, name: str) -> Mode:
         for m in self.modes:
@@ -145,9 +150,16 @@ def jacobian(model: Dynamics, state: np.ndarray, brake: float, states=None) -> n
     return J
 
 
+#: Below this |λ| (1/s) a root is neutral: a free coordinate, as a joint axis with neither
+#: spring nor damper (its "damping ratio" and times would be round-off).
+NEUTRAL = 1e-6
+
+
 def _mode(name: str, lam: complex) -> Mode:
     sigma, wd = lam.real, abs(lam.imag)
     wn = abs(lam)
+    if wn < NEUTRAL:
+        return Mode(f"{name.removesuffix(' subsidence')} (neutral)", 0j, None, 0.0, None, None)
     return Mode(
         name=name,
         eigenvalue=complex(sigma, wd) if wd > 0 else complex(sigma, 0.0),
@@ -205,7 +217,7 @@ def modes(model: Dynamics, brake: float = 0.0, altitude: float | None = None) ->
     """The named linear modes of the glide of `model` (6-DOF or 9-DOF) at symmetric brakes
     `brake` (rad), about the model's own equilibrium."""
     h = model.reference_altitude if altitude is None else altitude
-    x0, _ = model.equilibrium(brake, h)
+    x0, trim = model.equilibrium(brake, h)
     lon_states, lat_states = dynamic_states(model)
     states = tuple(sorted(lon_states + lat_states))
     J = jacobian(model, x0, brake, states)
@@ -255,7 +267,11 @@ def modes(model: Dynamics, brake: float = 0.0, altitude: float | None = None) ->
         named.append(_mode(name, ev))
     for name, ev in sorted(relative, key=lambda m: (m[0], m[1].real)):
         named.append(_mode(name if abs(ev.imag) > 1e-6 else f"{name} subsidence", ev))
-    return ModesResult(modes=tuple(named), jacobian=J, state=x0, brake=float(brake))
+    unique = []  # a free axis gives a double zero root: name it once
+    for m in named:
+        if not any(u.name == m.name and u.eigenvalue == m.eigenvalue for u in unique):
+            unique.append(m)
+    return ModesResult(modes=tuple(unique), jacobian=J, state=x0, brake=float(brake), trim=trim)
 
 
 #: RK4's stability limit on the negative real axis is |λ|·dt ≈ 2.785 (±2.83 on the imaginary

@@ -9,7 +9,7 @@ how long. Example (examples/scenarios/flare-small.toml):
     duration = 40.0                   # s
     dt = 0.02                         # s
     record_every = 5                  # steps between recorded rows
-    outputs = ["t", "x", "h", "u", "w", "theta_deg"]   # CSV columns (default: all)
+    outputs = ["t", "x", "h", "u", "w", "theta_deg"]   # CSV columns (default: all the model's)
     [initial]
     brakes_deg = 0.0                  # start trimmed at this symmetric deflection
     heading_deg = 0.0
@@ -32,7 +32,7 @@ how long. Example (examples/scenarios/flare-small.toml):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -75,12 +75,32 @@ class Scenario:
     controls: ControlSchedule
     gusts: tuple[Gust, ...]
     wind: WindProfile
-    outputs: tuple[str, ...] = ()
+    outputs: tuple[str, ...] = ()  # empty: every column of the model (`columns`)
     source: str = ""
     system_file: str = ""
     ground: float = 0.0  # m MSL: the run stops when the payload reaches it
     apparent_masses: str = "barrows"  # or "lissaman-brown" (ramair.dynamics.model)
     model: str = "6dof"  # or "9dof" (ramair.dynamics.protocol.MODELS)
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """The CSV columns: the file's outputs, or every column of the scenario's model."""
+        return self.outputs or model_columns(self.model)
+
+    def with_model(self, model: str, field: str = "model") -> Scenario:
+        """The scenario flown in `model` instead (MODELS); `field` names where it was asked."""
+        from ramair.dynamics.protocol import MODELS
+
+        if model not in MODELS:
+            raise InputError(field, model, f"must be one of {', '.join(MODELS)}")
+        foreign = [c for c in self.outputs if c not in model_columns(model)]
+        if foreign:
+            raise InputError(
+                field,
+                model,
+                f"the scenario's outputs name columns of the 9-DOF only ({', '.join(foreign)})",
+            )
+        return replace(self, model=model)
 
     @property
     def files(self) -> tuple[Path, ...]:
@@ -158,6 +178,11 @@ def _text(table: dict, key: str, where: str, default: str) -> str:
     if not isinstance(value, str):
         raise InputError(f"{where}{key}", value, "must be a string")
     return value
+
+
+def model_columns(model: str) -> tuple[str, ...]:
+    """Every output column of the dynamics model `model`."""
+    return COLUMNS + (TWO_BODY_COLUMNS if model == "9dof" else ())
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -244,9 +269,9 @@ def load_scenario(path: str | Path) -> Scenario:
     model = data.get("model", DEFAULT_MODEL)
     if model not in MODELS:
         raise InputError("model", model, f"must be one of {', '.join(MODELS)}")
-    known = COLUMNS + (TWO_BODY_COLUMNS if model == "9dof" else ())
-    outputs = data.get("outputs", list(known))
-    if not isinstance(outputs, list) or not outputs:
+    known = model_columns(model)
+    outputs = data.get("outputs", [])
+    if "outputs" in data and (not isinstance(outputs, list) or not outputs):
         raise InputError("outputs", outputs, "must be a list of column names")
     for name in outputs:
         if not isinstance(name, str) or name not in known:

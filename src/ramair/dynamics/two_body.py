@@ -44,7 +44,11 @@ TWO_BODY_STATE = Layout(
     "two-body state",
     (
         Slot("phi_r", "rad", "relative roll φ_r of the payload's axes to the canopy's (3-2-1)"),
-        Slot("theta_r", "rad", "relative pitch θ_r of the payload (+ payload swung aft)"),
+        Slot(
+            "theta_r",
+            "rad",
+            "relative pitch θ_r (+ payload forward: the canopy pitched up over it)",
+        ),
         Slot("psi_r", "rad", "relative yaw ψ_r of the payload (riser twist)"),
         Slot("p_p", "rad/s", "roll rate of the payload, payload axes"),
         Slot("q_p", "rad/s", "pitch rate of the payload"),
@@ -86,8 +90,9 @@ TWO_BODY_PARAMS = Layout(
     base=AERO_PARAMS,
 )
 P9 = TWO_BODY_PARAMS.index
-#: Scratch floats the derivative needs: the 9 × 9 matrix and its right-hand side.
-WORK = 96
+#: Scratch floats the derivative needs: the 9 × 9 matrix (row-major) and its right-hand side.
+WORK_MATRIX, WORK_RHS = 0, 81
+WORK = WORK_RHS + 9
 
 
 @njit(cache=True, error_model="numpy", fastmath=FAST)
@@ -162,7 +167,7 @@ def two_body_derivative(
     a0w = r00 * e0 + r01 * e1 + r02 * e2 - ow[0]
     a1w = r10 * e0 + r11 * e1 + r12 * e2 - ow[1]
     a2w = r20 * e0 + r21 * e1 + r22 * e2 - ow[2]
-    Q = work[81:90]
+    Q = work[WORK_RHS : WORK_RHS + 9]
     Q[0], Q[1], Q[2] = fx - c1[0], fy - c1[1], fz - c1[2]
     Q[3], Q[4], Q[5] = mx - c2[0], my - c2[1], mz - c2[2]
     for i in range(6):  # the air's acceleration drives the apparent mass
@@ -224,7 +229,7 @@ def two_body_derivative(
     Q[8] = mj2 - gyro[2] + dfp[2]
 
     # --- the 9 × 9 mass matrix: canopy block, coupling m_p J_cᵀ J_p, payload about J ---------
-    A = work[0:81]
+    A = work[WORK_MATRIX:WORK_RHS]
     for i in range(6):
         for k in range(6):
             A[9 * i + k] = prm[P9.ACC1 + 6 * i + k] + (scale - 1.0) * prm[P9.ACCR + 6 * i + k]

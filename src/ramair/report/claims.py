@@ -1103,20 +1103,24 @@ CLAIMS: tuple[Claim, ...] = (
 
 
 def dynamic(claim: Claim) -> bool:
-    """Whether a claim is flown in the dynamics (§7, and the turn flown in §8.2): the claims
-    `ramair reproduce` judges with both models."""
+    """Whether a claim may be flown in the dynamics (§7, and the turn flown in §8.2): the
+    claims `ramair reproduce` also judges with the other model."""
     return claim.section.startswith("7") or "flown" in claim.quantity
 
 
 def judge_all(m: Models, beside: Models | None = None) -> list[dict]:
     """Every claim with ramair's value and whether it falls in its band; with `beside` (the
-    same examples flown in the other dynamics model) the dynamic claims carry its value too,
-    as `ramair_<model>` and `within_<model>` (None for the claims it does not change)."""
+    same examples flown in the other dynamics model) the claims that depend on the model
+    carry its value too, as `ramair_<model>` and `within_<model>` (None for the others: a
+    §7 claim read off the §6 trim, or off the scenario's set-up, comes out the same to the
+    last bit in both, and is not counted as flown)."""
     out = []
     for c in CLAIMS:
         row = c.judge(m)
         if beside is not None:
             other = c.judge(beside) if dynamic(c) else None
+            if other is not None and other["ramair"] == row["ramair"]:
+                other = None
             row[f"ramair_{beside.model}"] = None if other is None else other["ramair"]
             row[f"within_{beside.model}"] = None if other is None else other["within"]
         out.append(row)

@@ -7,7 +7,6 @@ aspect ratios, rigging angles, masses, altitudes) that define each figure.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -69,7 +68,7 @@ class Models:
         if stem not in self._runs:
             scenario = load_scenario(self.examples / "scenarios" / f"{stem}.toml")
             if scenario.model != self.model:
-                scenario = dataclasses.replace(scenario, model=self.model)
+                scenario = scenario.with_model(self.model)
             self._runs[stem] = run_scenario(scenario)
         return self._runs[stem]
 

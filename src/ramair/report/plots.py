@@ -170,7 +170,7 @@ def time_history_figure(cols: dict, title: str = ""):
     ax.plot(t, cols["phi_deg"], ":", label="φ (bank)")
     if "theta_r_deg" in cols:  # the 9-DOF's payload against the canopy
         ax.plot(t, cols["theta_r_deg"], "-.", lw=1, label="θ_r (payload to canopy)")
-        ax.plot(t, cols["psi_r_deg"], ":", lw=1, label="ψ_r (riser twist)")
+        ax.plot(t, cols["psi_r_deg"], "--", lw=1, label="ψ_r (riser twist)")
     ax.set_ylabel("angle (deg)")
     ax = axes[1, 0]
     ax.plot(t, cols["brake_left_deg"], label="left brake")
