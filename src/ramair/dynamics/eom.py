@@ -272,6 +272,28 @@ def _rotation(cph, sph, cth, sth, cps, sps):  # pragma: no cover - compiled
     )
 
 
+@njit(cache=True, inline="always", fastmath=FAST)
+def _air_acceleration(
+    rot, u, v, w, p, q, r, wbx, wby, wbz, wind_grad, wind_rate, out, at
+):  # pragma: no cover - compiled
+    """Write C's earth-axis velocity (ẋ, ẏ, ż) into out[at : at + 3] and return the air's
+    acceleration seen in body axes, d(R_bn w)/dt = R_bn ẇ − ω × (R_bn w), with
+    ẇ = ∂w/∂t + dw/dh·ḣ along the path. rot: R_bn row-major; (wbx, wby, wbz): R_bn w."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    out[at] = r00 * u + r10 * v + r20 * w
+    out[at + 1] = r01 * u + r11 * v + r21 * w
+    out[at + 2] = r02 * u + r12 * v + r22 * w
+    climb = -out[at + 2]
+    e0 = wind_rate[0] + wind_grad[0] * climb
+    e1 = wind_rate[1] + wind_grad[1] * climb
+    e2 = wind_rate[2] + wind_grad[2] * climb
+    wdx = r00 * e0 + r01 * e1 + r02 * e2
+    wdy = r10 * e0 + r11 * e1 + r12 * e2
+    wdz = r20 * e0 + r21 * e1 + r22 * e2
+    ow = _cross(p, q, r, wbx, wby, wbz)
+    return wdx - ow[0], wdy - ow[1], wdz - ow[2]
+
+
 # The derivative and the batch kernel it is inlined into carry the same flags (a callee's
 # flags are dropped on inlining), so the equilibrium and the runs do the same arithmetic.
 @njit(cache=True, error_model="numpy", inline="always", fastmath=FAST)
@@ -294,9 +316,8 @@ def derivative(
     p, q, r = state[S6.P], state[S6.Q], state[S6.R]
     cph, sph = np.cos(phi), np.sin(phi)
     cth, sth = np.cos(th), np.sin(th)
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rotation(
-        cph, sph, cth, sth, np.cos(psi), np.sin(psi)
-    )
+    rot = _rotation(cph, sph, cth, sth, np.cos(psi), np.sin(psi))
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
 
     h = -state[S6.Z]
     rho = _interp1(tab.rho, prm[PA.H0], prm[PA.DH], int(prm[PA.NH]), h)
@@ -361,18 +382,9 @@ def derivative(
     haz = scale * _am_row(prm, 5, vrx, vry, vrz, p, q, r)
 
     c1 = _cross(p, q, r, px_ + pax, py_ + pay, pz_ + paz)
-    # d(R_bn w)/dt = R_bn ẇ − ω × (R_bn w), with ẇ = ∂w/∂t + dw/dh·ḣ along the path
-    out[S6.X] = r00 * u + r10 * v + r20 * w
-    out[S6.Y] = r01 * u + r11 * v + r21 * w
-    out[S6.Z] = r02 * u + r12 * v + r22 * w
-    climb = -out[S6.Z]
-    e0 = wind_rate[0] + wind_grad[0] * climb
-    e1 = wind_rate[1] + wind_grad[1] * climb
-    e2 = wind_rate[2] + wind_grad[2] * climb
-    wdx = r00 * e0 + r01 * e1 + r02 * e2
-    wdy = r10 * e0 + r11 * e1 + r12 * e2
-    wdz = r20 * e0 + r21 * e1 + r22 * e2
-    ow = _cross(p, q, r, wbx, wby, wbz)
+    a0w, a1w, a2w = _air_acceleration(
+        rot, u, v, w, p, q, r, wbx, wby, wbz, wind_grad, wind_rate, out, S6.X
+    )
     c2 = _cross(p, q, r, hx + hax, hy + hay, hz + haz)
     c3 = _cross(u, v, w, px_, py_, pz_)
     rhs[0] = fx - c1[0]
@@ -387,7 +399,6 @@ def derivative(
     rhs[4] = my - c2[1] - c3[1]
     rhs[5] = mz - c2[2] - c3[2]
     # the air's own acceleration drives the apparent mass: A·[d(R_bn w)/dt; 0]
-    a0w, a1w, a2w = wdx - ow[0], wdy - ow[1], wdz - ow[2]
     for i in range(6):  # _am_row's first three columns: without "nnan" 0·x is not dropped
         k = PA.AM + 6 * i
         rhs[i] += scale * (prm[k] * a0w + prm[k + 1] * a1w + prm[k + 2] * a2w)

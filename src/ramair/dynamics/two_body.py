@@ -30,6 +30,7 @@ from ramair.dynamics.eom import (
     CANOPY_STATE,
     FAST,
     PA,
+    _air_acceleration,
     _am_row,
     _canopy_loads,
     _cross,
@@ -107,9 +108,8 @@ def two_body_derivative(
     p, q, r = state[S9.P], state[S9.Q], state[S9.R]
     cph, sph = np.cos(phi), np.sin(phi)
     cth, sth = np.cos(th), np.sin(th)
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rotation(
-        cph, sph, cth, sth, np.cos(psi), np.sin(psi)
-    )
+    rot = _rotation(cph, sph, cth, sth, np.cos(psi), np.sin(psi))
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     # T: canopy axes → payload axes, from the relative angles
     fr, tr, pr = state[S9.PHI_R], state[S9.THETA_R], state[S9.PSI_R]
     cfr, sfr = np.cos(fr), np.sin(fr)
@@ -156,17 +156,9 @@ def two_body_derivative(
     c1 = _cross(p, q, r, pxr, pyr, pzr)
     c2 = _cross(p, q, r, hxr, hyr, hzr)
 
-    out[S9.X] = r00 * u + r10 * v + r20 * w
-    out[S9.Y] = r01 * u + r11 * v + r21 * w
-    out[S9.Z] = r02 * u + r12 * v + r22 * w
-    climb = -out[S9.Z]
-    e0 = wind_rate[0] + wind_grad[0] * climb
-    e1 = wind_rate[1] + wind_grad[1] * climb
-    e2 = wind_rate[2] + wind_grad[2] * climb
-    ow = _cross(p, q, r, wbx, wby, wbz)
-    a0w = r00 * e0 + r01 * e1 + r02 * e2 - ow[0]
-    a1w = r10 * e0 + r11 * e1 + r12 * e2 - ow[1]
-    a2w = r20 * e0 + r21 * e1 + r22 * e2 - ow[2]
+    a0w, a1w, a2w = _air_acceleration(
+        rot, u, v, w, p, q, r, wbx, wby, wbz, wind_grad, wind_rate, out, S9.X
+    )
     Q = work[WORK_RHS : WORK_RHS + 9]
     Q[0], Q[1], Q[2] = fx - c1[0], fy - c1[1], fz - c1[2]
     Q[3], Q[4], Q[5] = mx - c2[0], my - c2[1], mz - c2[2]
