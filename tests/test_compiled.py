@@ -16,10 +16,10 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 
 PROBE = """
 import numpy as np
-from ramair.dynamics.stepping import _wind
+from ramair.dynamics.stepping import wind_at
 gust = np.array([[1.0, 0.0, 10.0, 0.0, 4.0, 0.0, 0.0]])  # kind 1, 10 s, 4 m/s north
 v, g, r = np.zeros(3), np.zeros(3), np.zeros(3)
-_wind(2.5, 100.0, gust, np.array([0.0, 1.0]), np.zeros((2, 3)), v, g, r)
+wind_at(2.5, 100.0, gust, np.array([0.0, 1.0]), np.zeros((2, 3)), v, g, r)
 print(repr(float(v[0])))
 """
 

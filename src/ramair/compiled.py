@@ -26,6 +26,8 @@ SOURCES = (
     "ramair.dynamics.stepping",
     "ramair.dynamics.two_body",
     "ramair.inflation.kernel",
+    "ramair.mission.flight",
+    "ramair.mission.guidance",
     "ramair.wind",
 )
 STAMP_SUFFIX = ".ramair-sources"

@@ -77,3 +77,68 @@ def plan_cmd(
         + (", ".join(f"{b:.0f}–{t:.0f} m" for b, t in result.no_penetration) or "none"),
         *result.brake_summary(),
     )
+
+
+@command(app, "fly")
+def fly_cmd(
+    mission_file: Annotated[
+        Path,
+        typer.Argument(
+            help="Mission file (TOML), e.g. examples/missions/standard-35000ft-20km.toml",
+            metavar="MISSION",
+        ),
+    ],
+    out_dir: Annotated[
+        Path,
+        typer.Option(
+            "--out",
+            help="Folder for the track (CSV, GeoJSON) and the plot (PNG); made if missing.",
+        ),
+    ] = Path("ramair-out"),
+    json_out: JsonFlag = False,
+) -> None:
+    """Fly one guided drop of a mission: released at its release point (the CARP of `plan`
+    when it names none), homing, S-turns to spend height, a final leg into the wind whose
+    glide the brakes hold, the flare; the miss distance and the touchdown. The mission's
+    [guidance] and [control] tables tune it (docs/guidance.md)."""
+    from ramair.errors import AnalysisError, InputError
+    from ramair.files import atomic_paths, check_output_folder, write_atomic
+    from ramair.mission import load_mission
+    from ramair.mission.flight import GuidedFlight, fly_mission
+    from ramair.mission.track import track_columns, track_geojson
+
+    check_output_folder(out_dir, "--out")
+    mission = load_mission(mission_file)
+    warn(mission.system.warnings())
+    stem = Path(mission_file).stem
+    paths = {ext: out_dir / f"{stem}-flight.{ext}" for ext in ("csv", "geojson", "png")}
+    inputs = (*mission.files, *inputs_of(None, mission.system))
+    for path in paths.values():
+        if path.exists() and (not path.is_file() or any(path.samefile(f) for f in inputs)):
+            raise InputError("--out", str(out_dir), f"{path.name} there is not a file to replace")
+    result = fly_mission(mission)
+    data = finite(result.to_dict())
+    if data["status"] != "landed":
+        raise AnalysisError(f"the guided drop did not land: {data['status']}")
+    cols = track_columns(result)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with atomic_paths(paths) as tmp:
+        n = len(cols["t"])
+        write_csv(tmp["csv"], [{k: cols[k][i] for k in cols} for i in range(n)])
+        write_atomic(tmp["geojson"], track_geojson(result, cols))
+        plots().save_figure(
+            plots().flight_figure(cols, result, title("", mission.name)), tmp["png"]
+        )
+    data = {**data, **{k: str(v) for k, v in paths.items()}}
+    warn(result.plan.warnings)
+    if json_out:
+        print_json(data)
+        return
+    show(
+        quantity_table(
+            title(mission.name, f"Guided drop ({result.flight.model.name})"),
+            data,
+            GuidedFlight.QUANTITIES,
+        ),
+        f"track: {paths['csv']}, {paths['geojson']}; plot: {paths['png']}",
+    )

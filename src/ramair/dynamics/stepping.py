@@ -39,7 +39,7 @@ def _table_at(times, values, side, t):
 
 
 @njit(cache=True, inline="always")
-def _wind(t, h, gusts, wind_h, wind_v, out_v, out_grad, out_rate):  # pragma: no cover - compiled
+def wind_at(t, h, gusts, wind_h, wind_v, out_v, out_grad, out_rate):  # pragma: no cover - compiled
     """Air velocity (m/s), its gradient with altitude (the profile's, 1/s) and its rate at a
     fixed point (the gusts', m/s²) at time t (s) and altitude h (m)."""
     n = wind_h.size
@@ -79,7 +79,7 @@ def _wind(t, h, gusts, wind_h, wind_v, out_v, out_grad, out_rate):  # pragma: no
 
 
 @njit(cache=True)
-def _payload_altitude(kind, x, prm):  # pragma: no cover - compiled
+def payload_altitude_of(kind, x, prm):  # pragma: no cover - compiled
     if kind == TWO_BODY:
         return payload_altitude(x, prm)
     cph, cth, sth = np.cos(x[S6.PHI]), np.cos(x[S6.THETA]), np.sin(x[S6.THETA])
@@ -88,7 +88,23 @@ def _payload_altitude(kind, x, prm):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _step_one(
+def stop_code(kind, x, prm, reach):  # pragma: no cover - compiled
+    """RUNNING, or why a trajectory at state x stops: NOT_FINITE, TUMBLING, GROUND (the
+    payload at or below the ground; reach: how far below C a part can hang, m)."""
+    for i in range(x.size):
+        if not np.isfinite(x[i]):
+            return NOT_FINITE
+    if abs(x[S6.THETA]) > TUMBLE_ANGLE or abs(x[S6.PHI]) > TUMBLE_ANGLE:
+        return TUMBLING
+    if kind == TWO_BODY and abs(x[S9.THETA_R]) > TUMBLE_ANGLE:
+        return TUMBLING
+    if -x[S6.Z] - reach < prm[PA.GROUND] and payload_altitude_of(kind, x, prm) < prm[PA.GROUND]:
+        return GROUND
+    return RUNNING
+
+
+@njit(cache=True, inline="always")
+def step_one(
     kind, x, t, dt, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab, kd, ksum, tmp, air, work
 ):  # pragma: no cover - compiled
     # One derivative in the loop, inlined once (four inlined copies took LLVM minutes to
@@ -107,7 +123,7 @@ def _step_one(
         if stage != 2:
             bl = _table_at(ctrl_t, ctrl_v, 0, ts)
             br = _table_at(ctrl_t, ctrl_v, 1, ts)
-        _wind(ts, -tmp[S6.Z], gusts, wind_h, wind_v, wv, wg, wr)
+        wind_at(ts, -tmp[S6.Z], gusts, wind_h, wind_v, wv, wg, wr)
         if kind == RIGID:
             derivative(tmp, bl, br, wv, wg, wr, prm, tab, kd, work)
         else:
@@ -144,22 +160,8 @@ def _advance(
     r_slot = 0
     for s in range(nsteps):
         t = t0 + s * dt
-        _step_one(kind, x, t, dt, ct, cv, gj, wind_h, wind_v, prm, tab, kd, ksum, tmp, air, work)
-        bad = False
-        for i in range(n):
-            if not np.isfinite(x[i]):
-                bad = True
-        code = RUNNING
-        if bad:
-            code = NOT_FINITE
-        elif abs(x[S6.THETA]) > TUMBLE_ANGLE or abs(x[S6.PHI]) > TUMBLE_ANGLE:
-            code = TUMBLING
-        elif kind == TWO_BODY and abs(x[S9.THETA_R]) > TUMBLE_ANGLE:
-            code = TUMBLING
-        elif -x[S6.Z] - reach < prm[PA.GROUND] and (
-            _payload_altitude(kind, x, prm) < prm[PA.GROUND]
-        ):
-            code = GROUND
+        step_one(kind, x, t, dt, ct, cv, gj, wind_h, wind_v, prm, tab, kd, ksum, tmp, air, work)
+        code = stop_code(kind, x, prm, reach)
         if (s + 1) % every == 0 or code != RUNNING:
             r_slot = (s + 1 + every - 1) // every
             if r_slot < rec.shape[1]:

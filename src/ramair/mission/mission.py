@@ -38,7 +38,7 @@ from __future__ import annotations
 import datetime
 import hashlib
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -48,6 +48,7 @@ from ramair.environment import Environment, GeodeticPoint
 from ramair.errors import InputError, check_keys
 from ramair.files import load_toml, read_text
 from ramair.mission.deployment import DeploymentInputs
+from ramair.mission.settings import GuidanceSettings
 from ramair.system import System, load_system
 from ramair.wind import (
     FOOT,
@@ -73,6 +74,10 @@ TOP_KEYS = {
     "approach",
     "wind",
     "plan",
+    "guidance",
+    "navigation",
+    "control",
+    "model",
 }
 WIND_SOURCES = ("none", "constant", "power-law", "log-law", "profile", "sounding", "forecast")
 
@@ -95,6 +100,8 @@ class Mission:
     inputs_hash: str  # sha256 of the texts of every file read
     files: tuple[Path, ...]
     warnings: tuple[str, ...] = ()
+    guidance: GuidanceSettings = field(default_factory=GuidanceSettings)  # fly's [guidance]
+    model: str = "6dof"  # the dynamics `ramair fly` flies: "6dof" or "9dof"
 
 
 def _table(data: dict, key: str, required: bool = True) -> dict:
@@ -313,6 +320,21 @@ def load_mission(path: str | Path) -> Mission:
             f"the wind data span {min(knots):.0f}–{max(knots):.0f} m; beyond them the wind "
             "is held at its last value"
         )
+    guidance = GuidanceSettings.from_tables(
+        _table(data, "guidance", required=False), _table(data, "control", required=False)
+    )
+    navigation = _table(data, "navigation", required=False)
+    check_keys(navigation, {"source"}, "navigation")
+    if navigation.get("source", "true") != "true":
+        raise InputError(
+            "navigation.source",
+            navigation.get("source"),
+            "must be true (the true state; GPS-like navigation with a wind estimator is "
+            "not built yet)",
+        )
+    model = data.get("model", "6dof")
+    if model not in ("6dof", "9dof"):
+        raise InputError("model", model, "must be 6dof or 9dof")
     return Mission(
         name=name,
         system=system,
@@ -327,6 +349,8 @@ def load_mission(path: str | Path) -> Mission:
         inputs_hash=hashlib.sha256("\0".join(texts).encode()).hexdigest(),
         files=tuple(files),
         warnings=tuple(warnings),
+        guidance=guidance,
+        model=model,
     )
 
 

@@ -191,6 +191,61 @@ def time_history_figure(cols: dict, title: str = ""):
     return fig
 
 
+def flight_figure(cols: dict, result, title: str = ""):
+    """A guided drop: the track on the map (north against east, km) by phase with the
+    target and the touchdown; height, brakes and ground speed against time."""
+    import numpy as np
+
+    t = np.asarray(cols["t"])
+    north, east = np.asarray(cols["north_m"]) / 1000, np.asarray(cols["east_m"]) / 1000
+    phase = np.asarray(cols["phase"])
+    fig = plt.figure(figsize=(12, 8))
+    grid = fig.add_gridspec(3, 2, width_ratios=(1.1, 1))
+    ax = fig.add_subplot(grid[:, 0])
+    for k, name in enumerate(("homing", "loiter", "final", "flare")):
+        sel = phase == name
+        if sel.any():
+            ax.plot(east[sel], north[sel], ".", ms=1.5, color=f"C{k}")
+    ax.plot(0, 0, "kx", ms=10, mew=2)
+    ax.plot(east[-1], north[-1], "o", mfc="none", mec="C3", ms=9)
+    ax.set_xlabel("east of the target (km)")
+    ax.set_ylabel("north of the target (km)")
+    ax.set_aspect("equal", adjustable="datalim")
+    miss = result.to_dict()["miss_m"]
+    ax.set_title(f"track — miss {miss:.0f} m", fontsize=10)
+    from matplotlib.lines import Line2D
+
+    handles = [
+        Line2D([], [], ls="", marker="o", ms=5, color=f"C{k}", label=name)
+        for k, name in enumerate(("homing", "loiter", "final", "flare"))
+    ]
+    handles += [
+        Line2D([], [], ls="", marker="x", ms=8, mew=2, color="k", label="target"),
+        Line2D([], [], ls="", marker="o", mfc="none", mec="C3", ms=8, label="touchdown"),
+    ]
+    ax.legend(handles=handles, fontsize=8)
+    ax.grid(True, alpha=0.3)
+    ax = fig.add_subplot(grid[0, 1])
+    ax.plot(t, cols["height_m"], label="payload height")
+    ax.set_ylabel("height (m)")
+    ax = fig.add_subplot(grid[1, 1], sharex=ax)
+    ax.plot(t, cols["brake_left_deg"], label="left brake")
+    ax.plot(t, cols["brake_right_deg"], "--", label="right brake")
+    ax.set_ylabel("deflection (deg)")
+    ax = fig.add_subplot(grid[2, 1], sharex=ax)
+    ax.plot(t, cols["ground_speed"], label="ground speed")
+    ax.plot(t, cols["w"], label="rate of descent w")
+    ax.set_ylabel("speed (m/s)")
+    ax.set_xlabel("time from release (s)")
+    for a in fig.axes[1:]:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=8)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
 def opening_figure(cols: dict, peaks, weight: float, title: str = ""):
     """Figs 56–57: line force against time with each stage's peak (and the payload's load in
     g, for a suspended weight `weight` N); speed, path angle and the canopy's open fraction."""

@@ -1,0 +1,406 @@
+"""Guided flight: N drops flown in one compiled call, their guidance and control inside the
+loop (`ramair.mission.guidance`), without a call back into Python per control period.
+
+The kernel steps any dynamics model (the 6-DOF or the 9-DOF, `ramair.dynamics.stepping`)
+with the brakes the guidance set at the start of each control period held through it; it
+stops each drop when its payload reaches the ground and interpolates the touchdown within
+the last step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+from numba import njit, prange
+
+from ramair.compiled import keep_cache_current
+from ramair.dynamics.eom import FAST, PA, S6
+from ramair.dynamics.stepping import (
+    GROUND,
+    RUNNING,
+    payload_altitude_of,
+    step_one,
+    stop_code,
+    wind_at,
+)
+from ramair.dynamics.two_body import WORK
+from ramair.errors import AnalysisError, InputError
+from ramair.mission.guidance import (
+    GLIDE_POINTS,
+    GP,
+    GS,
+    GUIDANCE_PARAMS,
+    GUIDANCE_STATE,
+    PHASE_NAMES,
+    guide,
+    start_guidance,
+)
+from ramair.mission.settings import FINAL_TIME, GuidanceSettings
+from ramair.quantities import Quantity, quantity
+
+
+@njit(cache=True, inline="always")
+def _fly_one(
+    kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, gstate,
+    rec, rec_brakes, rec_phase, status, stopped_at, landing,
+):  # fmt: skip  # pragma: no cover - compiled
+    """Drop j of a batch (run_guided's body)."""
+    n = states.shape[1]
+    x = states[j].copy()
+    prev = x.copy()
+    kd, ksum, tmp = np.empty(n), np.empty(n), np.empty(n)
+    air, work = np.empty(9), np.empty(WORK)
+    wv, wg, wr = np.empty(3), np.empty(3), np.empty(3)
+    ct, cv = np.zeros(1), np.zeros((1, 2))
+    gj, gsj = gusts[j], gstate[j]
+    reach = prm[PA.REACH]
+    for i in range(n):
+        rec[j, 0, i] = x[i]
+    for s in range(nsteps):
+        t = s * dt
+        if s % period == 0:
+            wind_at(t, -x[S6.Z], gj, wind_h, wind_v, wv, wg, wr)
+            if s == 0:
+                start_guidance(x, wv[0], wv[1], gp, gsj)
+            guide(x, period * dt, wv[0], wv[1], gp, gsj)
+            cv[0, 0], cv[0, 1] = gsj[GS.BRAKE_L], gsj[GS.BRAKE_R]
+            ct[0] = t
+        if s == 0:
+            rec_brakes[j, 0, 0], rec_brakes[j, 0, 1] = cv[0, 0], cv[0, 1]
+            rec_phase[j, 0] = gsj[GS.PHASE]
+        for i in range(n):
+            prev[i] = x[i]
+        step_one(kind, x, t, dt, ct, cv, gj, wind_h, wind_v, prm, tab, kd, ksum, tmp, air, work)
+        code = stop_code(kind, x, prm, reach)
+        if (s + 1) % every == 0 or code != RUNNING:
+            slot = (s + 1 + every - 1) // every
+            if slot < rec.shape[1]:
+                for i in range(n):
+                    rec[j, slot, i] = x[i]
+                rec_brakes[j, slot, 0], rec_brakes[j, slot, 1] = cv[0, 0], cv[0, 1]
+                rec_phase[j, slot] = gsj[GS.PHASE]
+        if code != RUNNING:
+            status[j] = code
+            f = 1.0
+            if code == GROUND:  # the touchdown within the step: payload altitude linear in t
+                a0 = payload_altitude_of(kind, prev, prm) - prm[PA.GROUND]
+                a1 = payload_altitude_of(kind, x, prm) - prm[PA.GROUND]
+                f = a0 / (a0 - a1) if a0 > a1 else 1.0
+            for i in range(n):
+                landing[j, i] = prev[i] + f * (x[i] - prev[i])
+            stopped_at[j] = t + f * dt
+            break
+    for i in range(n):
+        states[j, i] = x[i]
+
+
+@njit(cache=True, parallel=True, error_model="numpy", fastmath=FAST)
+def run_guided(
+    kind, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, gstate,
+    rec, rec_brakes, rec_phase, status, stopped_at, landing,
+):  # fmt: skip  # pragma: no cover
+    """Fly every drop of `states` (N × the model's state) up to `nsteps` steps of `dt` s,
+    the guidance (parameters gp, per-drop state gstate) setting the brakes every `period`
+    steps; record every `every` steps (rec, rec_brakes, rec_phase: [:, 0] the start);
+    on the ground, the state at touchdown into `landing` and its time into stopped_at."""
+    for j in prange(states.shape[0]):
+        _fly_one(
+            kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp,
+            gstate, rec, rec_brakes, rec_phase, status, stopped_at, landing,
+        )  # fmt: skip
+
+
+keep_cache_current(globals())
+
+
+# --- the Python side ---------------------------------------------------------------------
+
+
+def flare_height(model, brake: float, rate: float, altitude: float) -> float:
+    """The height (m) the system loses from the start of a flare to its smallest rate of
+    descent (its §7 flare response): pulling both brakes to `brake` (rad) at `rate` (rad/s)
+    from the trimmed glide at `altitude` (m) — where to flare for the softest touchdown."""
+    from ramair.dynamics.history import key_figures
+    from ramair.dynamics.inputs import ControlSchedule, Ramp
+    from ramair.dynamics.integrate import simulate
+
+    x0, _ = model.equilibrium(0.0, altitude)
+    pull = ControlSchedule((Ramp(1.0, brake / rate, brake),))
+    return float(key_figures(simulate(model, x0, 20.0, controls=pull)).height_loss_to_min_w)
+
+
+def turn_gain(system, altitude: float, deflection: float = math.radians(15.0)) -> float:
+    """Asymmetric deflection per steady turn rate (rad per rad/s) of the system's turn
+    flown in the 6-DOF at `deflection` (rad) near `altitude` (m)."""
+    from ramair.dynamics.turn import flown_turn
+
+    turn = flown_turn(system, deflection, altitude)
+    return deflection / abs(turn.turn_rate)
+
+
+def guidance_params(model, settings: GuidanceSettings, ground: float) -> np.ndarray:
+    """The GUIDANCE_PARAMS vector of `settings` for `model` over ground at `ground` (m
+    MSL): the final leg's timing from the trimmed glide near the ground, the controller's
+    feedforward from the system's flown turn, the flare height from its flare response."""
+    from ramair.dynamics.turn import flown_turn
+    from ramair.steady.trim import trim
+
+    system = model.system
+    low = ground + 200.0
+    t = trim(system, 0.0, low, aero=model.aero)
+    brake = settings.flare_brake if settings.flare_brake is not None else system.brakes.max
+    gp = GUIDANCE_PARAMS.zeros()
+    gain = turn_gain(system, low)
+    # the tightest turn: the rate flown at the largest asymmetric deflection (the response
+    # saturates: not the small deflection's gain times it), within the limits asked
+    tightest = abs(flown_turn(system, min(settings.max_asym, system.brakes.max), low).turn_rate)
+    rate = min(settings.max_rate, tightest, settings.spiral_accel / t.u)
+    radius = t.u / rate
+    half_width = settings.half_width if settings.half_width is not None else 2.0 * radius
+    final_leg = settings.final_leg if settings.final_leg is not None else FINAL_TIME * t.u
+    gp[GP.FINAL_LEG], gp[GP.HALF_WIDTH] = final_leg, half_width
+    gp[GP.TURN_RATE] = rate
+    gp[GP.DEAD_BAND], gp[GP.COURSE_GAIN] = settings.dead_band, settings.course_gain
+    gp[GP.MAX_RATE], gp[GP.SPIRAL_ACCEL] = settings.max_rate, settings.spiral_accel
+    gp[GP.RATE_GAIN] = gain
+    gp[GP.KP], gp[GP.KI], gp[GP.MAX_ASYM] = settings.kp, settings.ki, settings.max_asym
+    gp[GP.BRAKE_RATE], gp[GP.LAG] = settings.brake_rate, settings.lag
+    gp[GP.FLARE_BRAKE] = brake
+    gp[GP.BRAKE_MAX] = system.brakes.max
+    gp[GP.FLARE_HEIGHT] = (
+        settings.flare_height
+        if settings.flare_height is not None
+        else flare_height(model, brake, settings.brake_rate, low)
+    )
+    gp[GP.SINK], gp[GP.AIRSPEED] = t.w, t.u
+    # the final's glide control: the trimmed glide at brakes from 0 to half of full
+    gp[GP.GLIDE_BRAKE] = settings.glide_brake * system.brakes.max
+    for k, b in enumerate(np.linspace(0.0, gp[GP.GLIDE_BRAKE], GLIDE_POINTS)):
+        braked = trim(system, float(b), low, aero=model.aero)
+        gp[GP.GLIDE_U + k], gp[GP.GLIDE_W + k] = braked.u, braked.w
+    gp[GP.TURN_MARGIN], gp[GP.CALM_WIND] = settings.turn_margin, settings.calm_wind
+    gp[GP.GROUND] = ground
+    gp[GP.REACH] = float(model.payload_offset[2])
+    return gp
+
+
+@dataclass(frozen=True)
+class Touchdown:
+    """Where and how a drop landed: the payload's north-east offset from the target (m),
+    its speeds over the ground (m/s; w down), its heading (rad) and the time (s)."""
+
+    north: float
+    east: float
+    w: float
+    u: float
+    heading: float
+    time: float
+
+    @property
+    def miss(self) -> float:
+        return float(math.hypot(self.north, self.east))
+
+
+@dataclass(frozen=True, eq=False)
+class GuidedFlight:
+    """N guided drops: records t (n,), states (N, n, size), brakes (N, n, 2), phases (N, n);
+    each drop's status, stop time and touchdown state."""
+
+    t: np.ndarray
+    states: np.ndarray
+    brakes: np.ndarray
+    phases: np.ndarray
+    status: np.ndarray
+    stopped_at: np.ndarray
+    landing: np.ndarray
+    model: object = field(repr=False)
+    wind: np.ndarray = field(repr=False)
+
+    QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
+        quantity("miss_m", "miss distance", "m", 1),
+        quantity("touchdown.w", "touchdown: rate of descent w", "m/s", 2),
+        quantity("touchdown.u", "touchdown: ground speed u", "m/s", 2),
+        quantity("touchdown.heading_deg", "touchdown: heading", "deg", 1),
+        quantity("touchdown.time_s", "touchdown: time from release", "s", 1),
+    )
+
+    @property
+    def valid(self) -> np.ndarray:
+        end = np.where(np.isnan(self.stopped_at), np.inf, self.stopped_at)
+        return self.t[None, :] <= end[:, None] + 1e-9
+
+    def touchdown(self, k: int = 0) -> Touchdown:
+        """The touchdown of drop k (AnalysisError if it did not reach the ground)."""
+        from ramair.dynamics.integrate import STATUS_TEXT
+
+        if int(self.status[k]) != GROUND:
+            raise AnalysisError(f"the guided drop did not land: {STATUS_TEXT[int(self.status[k])]}")
+        x = self.landing[k][None]
+        r_p, v_p = self.model.payload_body(x)
+        from ramair.frames import body_to_ned
+
+        rot = body_to_ned(x[0, S6.PHI], x[0, S6.THETA], x[0, S6.PSI])
+        pos = x[0, S6.X : S6.Z + 1] + rot @ r_p[0]
+        vel = rot @ v_p[0]
+        return Touchdown(
+            float(pos[0]),
+            float(pos[1]),
+            float(vel[2]),
+            float(np.hypot(vel[0], vel[1])),
+            float(np.arctan2(vel[1], vel[0])),
+            float(self.stopped_at[k]),
+        )
+
+    def phase_names(self, k: int = 0) -> list[str]:
+        return [PHASE_NAMES[int(p)] for p in self.phases[k]]
+
+
+def fly(
+    model,
+    initial: np.ndarray,
+    gp: np.ndarray,
+    wind=None,
+    duration: float = 3600.0,
+    dt: float = 0.02,
+    period: float = 0.2,
+    record_every: int = 50,
+    gusts=None,
+) -> GuidedFlight:
+    """Fly N guided drops of `model` from `initial` (N × state, or one state: positions
+    north-east of the target, m) with the guidance parameters `gp` (`guidance_params`) in
+    the steady `wind` profile (default calm), for at most `duration` s."""
+    from ramair.dynamics.integrate import _gusts
+    from ramair.wind import WindProfile
+
+    x = np.array(initial, dtype=float, ndmin=2)
+    size = model.state_layout.size
+    if x.shape[1] != size:
+        raise InputError("initial", x.shape, f"must be N × {size} states of the {model.name}")
+    steps = round(period / dt)
+    if steps < 1 or abs(steps * dt - period) > 1e-9:
+        raise InputError("control_period", period, f"must be a whole number of steps of {dt:g} s")
+    n = x.shape[0]
+    nsteps = round(duration / dt)
+    wind = wind or WindProfile.calm()
+    nrec = nsteps // record_every + 1
+    rec = np.full((n, nrec, size), np.nan)
+    rec_brakes = np.full((n, nrec, 2), np.nan)
+    rec_phase = np.full((n, nrec), np.nan)
+    status = np.zeros(n, dtype=np.int64)
+    stopped = np.full(n, np.nan)
+    landing = np.full((n, size), np.nan)
+    gstate = np.zeros((n, GUIDANCE_STATE.size))
+    run_guided(
+        model.kind,
+        x,
+        dt,
+        nsteps,
+        steps,
+        record_every,
+        _gusts(gusts, n),
+        np.asarray(wind.altitude, dtype=float),
+        np.ascontiguousarray(wind.velocity, dtype=float),
+        model.params,
+        model.tables,
+        np.asarray(gp, dtype=float),
+        gstate,
+        rec,
+        rec_brakes,
+        rec_phase,
+        status,
+        stopped,
+        landing,
+    )
+    t = np.arange(nrec) * dt * record_every
+    for j in range(n):  # after a stop, hold the last record so the arrays stay rectangular
+        good = np.flatnonzero(np.isfinite(rec_phase[j]))
+        if good.size and good[-1] < nrec - 1:
+            rec[j, good[-1] + 1 :] = rec[j, good[-1]]
+            rec_brakes[j, good[-1] + 1 :] = rec_brakes[j, good[-1]]
+            rec_phase[j, good[-1] + 1 :] = rec_phase[j, good[-1]]
+    air = wind.at(-rec[:, :, S6.Z])
+    return GuidedFlight(t, rec, rec_brakes, rec_phase, status, stopped, landing, model, air)
+
+
+@dataclass(frozen=True, eq=False)
+class MissionFlight:
+    """A mission's guided drop: the plan it was released by, the flight, the guidance it
+    flew with (GUIDANCE_PARAMS) and where it started (north-east of the target, m; m MSL)."""
+
+    plan: object = field(repr=False)
+    flight: GuidedFlight = field(repr=False)
+    gp: np.ndarray = field(repr=False)
+    start: tuple[float, float, float]
+
+    def to_dict(self) -> dict:
+        from ramair.frames import ned_to_geodetic
+
+        mission = self.plan.mission
+        if int(self.flight.status[0]) != GROUND:
+            from ramair.dynamics.integrate import STATUS_TEXT
+
+            return {"mission": mission.name, "status": STATUS_TEXT[int(self.flight.status[0])]}
+        td = self.flight.touchdown()
+        lat, lon, _ = ned_to_geodetic([td.north, td.east, 0.0], mission.target)
+        return {
+            "mission": mission.name,
+            "model": self.flight.model.name,
+            "status": "landed",
+            "miss_m": td.miss,
+            "touchdown": {
+                "lat": float(lat),
+                "lon": float(lon),
+                "north_m": td.north,
+                "east_m": td.east,
+                "w": td.w,
+                "u": td.u,
+                "heading_deg": math.degrees(td.heading) % 360.0,
+                "time_s": td.time,
+            },
+            "release": self.plan.release.to_dict(),
+            "start": {
+                "north_m": self.start[0],
+                "east_m": self.start[1],
+                "altitude_m": self.start[2],
+            },
+            "flare_height_m": float(self.gp[GP.FLARE_HEIGHT]),
+            "final_leg_m": float(self.gp[GP.FINAL_LEG]),
+        }
+
+
+def fly_mission(mission, dt: float = 0.02, record_every: int = 25) -> MissionFlight:
+    """Fly `mission`'s drop, guided: released at its release point (the CARP when it names
+    none), the canopy starts trimmed where and when the deployment leaves it (its height
+    loss and travel), heading for the target, in the mission's wind and air."""
+    from ramair.dynamics.protocol import build_model
+    from ramair.mission.release import plan as make_plan
+    from ramair.wind import tabulated
+
+    planned = make_plan(mission)
+    env = mission.environment
+    top = mission.release_altitude - planned.deployment.height_loss
+    start = np.asarray(planned.release_ned[:2], dtype=float) + planned.deployment.shift
+    heading = float(np.arctan2(-start[1], -start[0]))
+    model = build_model(mission.system, mission.model, top, environment=env)
+    wind_here = env.wind_at(np.array([top]))[0]
+    x0, _ = model.equilibrium(0.0, top, heading, wind=wind_here)
+    x0 = x0.copy()
+    x0[S6.X], x0[S6.Y] = start
+    gp = guidance_params(model, mission.guidance, env.ground)
+    profile = tabulated(env.wind, np.linspace(env.ground - 10.0, top + 10.0, 800))
+    # time enough to glide down at the braked sink's worst, and some
+    duration = 3.0 * (top - env.ground) / float(np.min(gp[GP.GLIDE_W : GP.GLIDE_W + 5])) + 600.0
+    flight = fly(
+        model,
+        x0,
+        gp,
+        wind=profile,
+        duration=duration,
+        dt=dt,
+        period=mission.guidance.control_period,
+        record_every=record_every,
+    )
+    return MissionFlight(planned, flight, gp, (float(start[0]), float(start[1]), float(top)))

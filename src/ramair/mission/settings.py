@@ -1,0 +1,105 @@
+"""The settings of a guided drop's guidance and control: the `[guidance]` and `[control]`
+tables of a mission file, validated when it is read (`ramair.mission.flight` turns them
+into the compiled guidance's parameters for a system)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import ClassVar
+
+from ramair.errors import InputError, check_keys
+
+#: The time step of a guided drop (s).
+GUIDED_DT = 0.02
+#: The keys of the `[control]` table; the others of GuidanceSettings.LIMITS are `[guidance]`'s.
+CONTROL_KEYS = frozenset(
+    {"period_s", "kp", "ki", "max_asym_deg", "brake_rate_deg_s", "lag_s", "max_rate_deg_s"}
+)
+
+
+#: The final leg's default length in seconds of the unbraked glide (s): long enough for the
+#: glide control's brakes to move the landing by more than an S-turn's quantum of height.
+FINAL_TIME = 45.0
+
+
+@dataclass(frozen=True)
+class GuidanceSettings:
+    """The `[guidance]` and `[control]` tables of a mission (SI, angles in rad); what is
+    left out is worked out for the system (`guidance_params`)."""
+
+    final_leg: float | None = None  # default: FINAL_TIME of the unbraked glide's airspeed
+    half_width: float | None = None  # default: two turn radii (`guidance_params`)
+    flare_height: float | None = None  # default: the system's flare response
+    dead_band: float = math.radians(2.0)
+    course_gain: float = 0.5
+    max_rate: float = math.radians(15.0)
+    spiral_accel: float = 4.0
+    control_period: float = 0.2
+    kp: float = 1.0
+    ki: float = 0.3
+    max_asym: float = math.radians(45.0)
+    brake_rate: float = math.radians(40.0)
+    lag: float = 0.2
+    flare_brake: float | None = None  # default: full brakes
+    turn_margin: float = 5.0
+    calm_wind: float = 0.5
+    glide_brake: float = 0.5  # of full brakes: the final's glide control's range
+
+    #: (field, file key, low, high, unit): the file's limits.
+    LIMITS: ClassVar[tuple] = (
+        ("final_leg", "final_leg_m", 20.0, 5000.0, "m"),
+        ("half_width", "half_width_m", 10.0, 5000.0, "m"),
+        ("flare_height", "flare_height_m", 0.0, 200.0, "m"),
+        ("dead_band", "dead_band_deg", 0.0, 45.0, "deg"),
+        ("course_gain", "course_gain", 0.01, 10.0, "1/s"),
+        ("max_rate", "max_rate_deg_s", 0.5, 90.0, "deg/s"),
+        ("spiral_accel", "spiral_accel_m_s2", 0.5, 20.0, "m/s²"),
+        ("control_period", "period_s", 0.02, 5.0, "s"),
+        ("kp", "kp", 0.0, 20.0, ""),
+        ("ki", "ki", 0.0, 20.0, "1/s"),
+        ("max_asym", "max_asym_deg", 1.0, 120.0, "deg"),
+        ("brake_rate", "brake_rate_deg_s", 1.0, 1000.0, "deg/s"),
+        ("lag", "lag_s", 0.0, 10.0, "s"),
+        ("flare_brake", "flare_brake_deg", 0.0, 120.0, "deg"),
+        ("turn_margin", "turn_margin_s", 0.0, 120.0, "s"),
+        ("calm_wind", "calm_wind_m_s", 0.0, 20.0, "m/s"),
+        ("glide_brake", "glide_brake_fraction", 0.0, 1.0, ""),
+    )
+    DEGREES: ClassVar[frozenset] = frozenset(
+        {"dead_band", "max_rate", "max_asym", "brake_rate", "flare_brake"}
+    )
+
+    @classmethod
+    def from_tables(cls, guidance: dict, control: dict) -> GuidanceSettings:
+        """Settings from a mission's `[guidance]` and `[control]` tables (keys as LIMITS
+        name them: CONTROL_KEYS in [control], the rest in [guidance])."""
+        keys = {key: (name, low, high, unit) for name, key, low, high, unit in cls.LIMITS}
+        values = {}
+        for where, table, allowed in (
+            ("guidance", guidance, set(keys) - CONTROL_KEYS),
+            ("control", control, CONTROL_KEYS),
+        ):
+            if not isinstance(table, dict):
+                raise InputError(where, table, f"must be a table ([{where}])")
+            check_keys(table, allowed, where)
+            values.update(cls._values(table, where, keys))
+        period = values.get("control_period", cls.control_period)
+        steps = period / GUIDED_DT
+        if abs(steps - round(steps)) > 1e-9:
+            raise InputError(
+                "control.period_s", period, f"must be a whole number of {GUIDED_DT:g} s steps"
+            )
+        return replace(cls(), **values)
+
+    @classmethod
+    def _values(cls, table: dict, where: str, keys: dict) -> dict:
+        values = {}
+        for key, value in table.items():
+            name, low, high, unit = keys[key]
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise InputError(f"{where}.{key}", value, "must be a number")
+            if not (math.isfinite(value) and low <= value <= high):
+                raise InputError(f"{where}.{key}", value, f"must be {low:g} to {high:g} {unit}")
+            values[name] = math.radians(value) if name in cls.DEGREES else float(value)
+        return values

@@ -1,0 +1,150 @@
+"""Guided flight (`ramair.mission.flight`, `guidance`): the compiled closed loop against the
+same guidance called from Python, guided drops in calm air and in a light wind, the final
+leg into the wind, the flare, the spiral boundary, and `ramair fly`."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ramair.dynamics.eom import S6
+from ramair.dynamics.protocol import build_model
+from ramair.environment import Environment
+from ramair.mission.flight import fly, guidance_params
+from ramair.mission.guidance import GP, GS, GUIDANCE_STATE, guide, heading_rate, start_guidance
+from ramair.mission.settings import GuidanceSettings
+from ramair.system import load_system
+from ramair.wind import WindProfile
+from tests.conftest import run_cli
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+H0, OFFSET = 3000.0, 4000.0  # m: the small system's drop, 4 km north of the target
+
+
+def _wind(speed: float, towards_deg: float) -> WindProfile:
+    a = math.radians(towards_deg)
+    v = [speed * math.cos(a), speed * math.sin(a), 0.0]
+    return WindProfile(np.array([-100.0, 20_000.0]), np.array([v, v]))
+
+
+@pytest.fixture(scope="module")
+def small():
+    system = load_system(EXAMPLES / "small-36m2.toml")
+    model = build_model(system, "6dof", H0, environment=Environment(ground=0.0))
+    return model, guidance_params(model, GuidanceSettings(), 0.0)
+
+
+def _start(model):
+    x0, _ = model.equilibrium(0.0, H0, heading=math.pi)
+    x0 = x0.copy()
+    x0[S6.X] = OFFSET
+    return x0
+
+
+def test_the_compiled_loop_is_the_guidance_called_from_python(small):
+    """The same guidance (the compiled `guide`, called from a Python controller every
+    control period through `simulate`) flies the same track as the closed loop compiled
+    into the batch kernel: to 10⁻⁶ m over a whole drop."""
+    from ramair.dynamics.integrate import simulate
+
+    model, gp = small
+    x0 = _start(model)
+    wind = _wind(3.0, 45.0)
+    gs = np.zeros(GUIDANCE_STATE.size)
+
+    def controller(t, states):
+        w = wind.at(np.array([-states[0, S6.Z]]))[0]
+        if t == 0.0:
+            start_guidance(states[0], w[0], w[1], gp, gs)
+        guide(states[0], 0.2, w[0], w[1], gp, gs)
+        return np.array([[gs[GS.BRAKE_L], gs[GS.BRAKE_R]]])
+
+    python = simulate(
+        model, x0, 900.0, dt=0.02, wind=wind, controller=controller, control_period=0.2,
+        record_every=10,
+    )  # fmt: skip
+    compiled = fly(model, x0, gp, wind=wind, duration=900.0, record_every=10)
+    assert compiled.status[0] == python.status[0] == 1  # both landed
+    n = int(np.sum(compiled.valid[0]))
+    assert n == int(np.sum(python.valid[0]))
+    diff = np.abs(compiled.states[0][:n, S6.X : S6.Z + 1] - python.states[0][:n, S6.X : S6.Z + 1])
+    assert np.max(diff) < 1e-6
+
+
+@pytest.mark.parametrize("wind", [None, (3.0, 45.0), (4.0, 270.0)], ids=["calm", "ne", "w"])
+def test_a_guided_drop_lands_on_the_target(small, wind):
+    """From 3,000 m and 4 km: within 50 m, in calm air and in light steady winds (3–4 m/s);
+    in wind the last leg flies into it; the flare brings the touchdown's rate of descent
+    below the steady glide's; no turn is flown beyond §8.3's spiral boundary u·r = 4 m/s²
+    for more than 10 s."""
+    model, gp = small
+    profile = _wind(*wind) if wind else None
+    f = fly(model, _start(model), gp, wind=profile, duration=1200.0, record_every=5)
+    td = f.touchdown()
+    assert td.miss < 50.0
+    assert td.w < 0.8 * gp[GP.SINK]  # the flare: measured 1.4 m/s against 3.6
+    if wind:
+        into = math.radians(wind[1]) + math.pi  # the air comes from the opposite way
+        assert abs((td.heading - into + math.pi) % (2 * math.pi) - math.pi) < math.radians(30)
+    s = f.states[0][f.valid[0]]
+    rate = np.array([heading_rate(x) for x in s])
+    v = np.hypot(*(np.array([_ground_velocity(x) for x in s]).T[:2]))
+    beyond = np.abs(rate) * v > 4.0 + 1e-9
+    assert np.sum(beyond) * (f.t[1] - f.t[0]) <= 10.0
+
+
+def _ground_velocity(x):
+    from ramair.mission.guidance import ground_velocity
+
+    return ground_velocity(x)
+
+
+def test_fly_writes_the_track_and_the_touchdown(tmp_path):
+    """`ramair fly` on the shipped light-wind mission: the CSV, GeoJSON and plot, and the
+    JSON's miss distance and touchdown."""
+    out = tmp_path / "out"
+    mission = EXAMPLES / "missions" / "small-guided-light-wind.toml"
+    result = run_cli("fly", mission, "--out", out, "--json")
+    assert result.exit_code == 0, result.stdout + result.stderr
+    data = json.loads(result.stdout)
+    assert data["status"] == "landed" and data["miss_m"] < 50.0
+    assert set(data["touchdown"]) >= {"lat", "lon", "w", "u", "heading_deg", "time_s"}
+    for ext in ("csv", "geojson", "png"):
+        assert Path(data[ext]).is_file()
+    geo = json.loads(Path(data["geojson"]).read_text())
+    assert [f["properties"]["kind"] for f in geo["features"]] == [
+        "target",
+        "release",
+        "track",
+        "touchdown",
+    ]
+
+
+@pytest.mark.parametrize(
+    ("table", "text", "field"),
+    [
+        ("guidance", "final_leg_m = -5.0", "guidance.final_leg_m"),
+        ("guidance", "dead_band_deg = 90.0", "guidance.dead_band_deg"),
+        ("guidance", "surprise = 1", "guidance"),
+        ("control", "period_s = 0.03", "control.period_s"),
+        ("control", 'kp = "high"', "control.kp"),
+        ("navigation", 'source = "gps"', "navigation.source"),
+    ],
+)
+def test_bad_guidance_values_are_refused(tmp_path, table, text, field):
+    """A bad value in [guidance], [control] or [navigation]: one line naming the field,
+    exit 2, nothing written."""
+    mission = (EXAMPLES / "missions" / "small-guided-light-wind.toml").read_text()
+    mission = mission.replace('system = "../', f'system = "{EXAMPLES}/')
+    mission = mission[: mission.index("\n[guidance]")]  # the optional tables, as the test asks
+    mission += f"\n[{table}]\n{text}\n"
+    path = tmp_path / "m.toml"
+    path.write_text(mission)
+    result = run_cli("fly", path, "--out", tmp_path / "out")
+    assert result.exit_code == 2, result.stdout + result.stderr
+    assert field in result.stderr
+    assert not (tmp_path / "out").exists()
