@@ -12,6 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ramair.mission.mission import DEPLOYMENT_KEYS, TOP_KEYS
+from ramair.mission.settings import CONTROL_KEYS, GuidanceSettings
 from tests.fuzz import strategies as s
 from tests.fuzz.contract import EXAMPLES, check, examples
 
@@ -23,6 +24,9 @@ MISSION_SCHEMA: dict[tuple, list[str]] = {
     ("release",): ["altitude_m", "altitude_ft", "lat", "lon"],
     ("deployment",): sorted(DEPLOYMENT_KEYS),
     ("approach",): ["height_m", "height_ft"],
+    ("guidance",): [key for _, key, *_ in GuidanceSettings.LIMITS if key not in CONTROL_KEYS],
+    ("control",): sorted(CONTROL_KEYS),
+    ("navigation",): ["source"],
     ("wind",): [
         "source",
         "speed_m_s",
@@ -155,3 +159,22 @@ def test_corrupted_forecast_files(suffix, data):
         wind = {"source": "forecast", "file": f"fc.{suffix}", "time": "2026-12-15T12:00"}
         path.write_text(s.dump_toml(_base(wind)), encoding="utf-8")
         check(_plan(path, folder, data), folder)
+
+
+@settings(max_examples=examples(6, 40))
+@given(wind=st.sampled_from(WINDS[:2]), json_out=st.booleans(), data=st.data())
+def test_mutated_guided_mission(wind, json_out, data):
+    """`ramair fly` on the small guided mission with its [guidance], [control],
+    [navigation] and model mutated (a drop of about a second's computing)."""
+    doc = s.example_doc(MISSIONS / "small-guided-light-wind.toml")
+    doc["system"] = str(EXAMPLES / "small-36m2.toml")
+    doc["wind"] = copy.deepcopy(wind)
+    doc = data.draw(
+        s.mutated(doc, MISSION_SCHEMA, protected=frozenset({("system",)})), label="mission"
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        path = folder / "mission.toml"
+        path.write_text(s.dump_toml(doc), encoding="utf-8")
+        args = ["fly", str(path), "--out", str(folder / "out")]
+        check([*args, "--json"] if json_out else args, folder)
