@@ -26,7 +26,7 @@ MISSION_SCHEMA: dict[tuple, list[str]] = {
     ("approach",): ["height_m", "height_ft"],
     ("guidance",): [key for _, key, *_ in GuidanceSettings.LIMITS if key not in CONTROL_KEYS],
     ("control",): sorted(CONTROL_KEYS),
-    ("navigation",): ["source"],
+    ("navigation",): ["source", *(key for _, key, *_ in GuidanceSettings.NAVIGATION)],
     ("wind",): [
         "source",
         "speed_m_s",

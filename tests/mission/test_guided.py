@@ -15,7 +15,17 @@ from ramair.dynamics.eom import S6
 from ramair.dynamics.protocol import build_model
 from ramair.environment import Environment
 from ramair.mission.flight import fly, guidance_params
-from ramair.mission.guidance import GP, GS, GUIDANCE_STATE, guide, heading_rate, start_guidance
+from ramair.mission.guidance import (
+    GP,
+    GS,
+    GUIDANCE_STATE,
+    NAV_GPS,
+    guidance_wind,
+    guide,
+    heading_rate,
+    navigate,
+    start_guidance,
+)
 from ramair.mission.settings import GuidanceSettings
 from ramair.system import load_system
 from ramair.wind import WindProfile
@@ -45,22 +55,27 @@ def _start(model):
     return x0
 
 
-def test_the_compiled_loop_is_the_guidance_called_from_python(small):
+@pytest.mark.parametrize("gps", [False, True], ids=["true state", "gps"])
+def test_the_compiled_loop_is_the_guidance_called_from_python(small, gps):
     """The same guidance (the compiled `guide`, called from a Python controller every
     control period through `simulate`) flies the same track as the closed loop compiled
     into the batch kernel: to 10⁻⁶ m over a whole drop."""
     from ramair.dynamics.integrate import simulate
 
     model, gp = small
+    gp = _with_gps(gp) if gps else gp
     x0 = _start(model)
     wind = _wind(3.0, 45.0)
     gs = np.zeros(GUIDANCE_STATE.size)
+    nav = np.empty(7)
 
     def controller(t, states):
         w = wind.at(np.array([-states[0, S6.Z]]))[0]
         if t == 0.0:
-            start_guidance(states[0], w[0], w[1], gp, gs)
-        guide(states[0], 0.2, w[0], w[1], gp, gs)
+            start_guidance(states[0], 0.0, 0.0, gp, gs)
+        navigate(states[0], t, 0, gp, gs, nav)
+        wn, we = guidance_wind(w[0], w[1], gp, gs)
+        guide(nav, 0.2, wn, we, gp, gs)
         return np.array([[gs[GS.BRAKE_L], gs[GS.BRAKE_R]]])
 
     python = simulate(
@@ -95,6 +110,34 @@ def test_a_guided_drop_lands_on_the_target(small, wind):
     v = np.hypot(*(np.array([_ground_velocity(x) for x in s]).T[:2]))
     beyond = np.abs(rate) * v > 4.0 + 1e-9
     assert np.sum(beyond) * (f.t[1] - f.t[0]) <= 10.0
+
+
+def _with_gps(gp, sigma_position=3.0, sigma_velocity=0.1, seed=7):
+    gp = gp.copy()
+    gp[GP.NAVIGATION], gp[GP.GPS_PERIOD], gp[GP.ESTIMATOR_MEMORY] = NAV_GPS, 0.2, 60.0
+    gp[GP.SIGMA_POSITION], gp[GP.SIGMA_VELOCITY], gp[GP.SEED] = (
+        sigma_position,
+        sigma_velocity,
+        seed,
+    )
+    return gp
+
+
+def test_gps_navigation_and_the_wind_estimate(small):
+    """With GPS-like fixes (σ 3 m and 0.1 m/s, 5 Hz) and the wind unknown to the guidance,
+    the estimator recovers a steady 4 m/s wind within 0.5 m/s once the S-turns have spread
+    its courses, and the drop still lands within 50 m; each drop's noise is its own."""
+    model, gp = small
+    wind = _wind(4.0, 300.0)
+    truth = wind.at(np.array([1000.0]))[0][:2]
+    starts = np.repeat(_start(model)[None], 2, axis=0)
+    f = fly(model, starts, _with_gps(gp), wind=wind, duration=1200.0, record_every=5)
+    for k in range(2):
+        gs = f.guidance_state[k]
+        assert gs[GS.WIND_OK] == 1.0
+        assert np.hypot(gs[GS.WIND_N] - truth[0], gs[GS.WIND_E] - truth[1]) < 0.5
+        assert f.touchdown(k).miss < 50.0
+    assert f.touchdown(0).north != f.touchdown(1).north  # seeds 7 and 8
 
 
 def _ground_velocity(x):
@@ -132,7 +175,9 @@ def test_fly_writes_the_track_and_the_touchdown(tmp_path):
         ("guidance", "surprise = 1", "guidance"),
         ("control", "period_s = 0.03", "control.period_s"),
         ("control", 'kp = "high"', "control.kp"),
-        ("navigation", 'source = "gps"', "navigation.source"),
+        ("navigation", 'source = "radar"', "navigation.source"),
+        ("navigation", "sigma_position_m = -1.0", "navigation.sigma_position_m"),
+        ("navigation", "seed = 1.5", "navigation.seed"),
     ],
 )
 def test_bad_guidance_values_are_refused(tmp_path, table, text, field):

@@ -34,8 +34,12 @@ from ramair.mission.guidance import (
     GS,
     GUIDANCE_PARAMS,
     GUIDANCE_STATE,
+    NAV_GPS,
+    NAV_TRUE,
     PHASE_NAMES,
+    guidance_wind,
     guide,
+    navigate,
     start_guidance,
 )
 from ramair.mission.settings import FINAL_TIME, GuidanceSettings
@@ -55,6 +59,7 @@ def _fly_one(
     air, work = np.empty(9), np.empty(WORK)
     wv, wg, wr = np.empty(3), np.empty(3), np.empty(3)
     ct, cv = np.zeros(1), np.zeros((1, 2))
+    nav = np.empty(7)
     gj, gsj = gusts[j], gstate[j]
     reach = prm[PA.REACH]
     for i in range(n):
@@ -64,8 +69,10 @@ def _fly_one(
         if s % period == 0:
             wind_at(t, -x[S6.Z], gj, wind_h, wind_v, wv, wg, wr)
             if s == 0:
-                start_guidance(x, wv[0], wv[1], gp, gsj)
-            guide(x, period * dt, wv[0], wv[1], gp, gsj)
+                start_guidance(x, 0.0, 0.0, gp, gsj)  # the final leg from the line flown
+            navigate(x, t, j, gp, gsj, nav)
+            wn, we = guidance_wind(wv[0], wv[1], gp, gsj)
+            guide(nav, period * dt, wn, we, gp, gsj)
             cv[0, 0], cv[0, 1] = gsj[GS.BRAKE_L], gsj[GS.BRAKE_R]
             ct[0] = t
         if s == 0:
@@ -184,6 +191,10 @@ def guidance_params(model, settings: GuidanceSettings, ground: float) -> np.ndar
     gp[GP.TURN_MARGIN], gp[GP.CALM_WIND] = settings.turn_margin, settings.calm_wind
     gp[GP.GROUND] = ground
     gp[GP.REACH] = float(model.payload_offset[2])
+    gp[GP.NAVIGATION] = NAV_GPS if settings.navigation == "gps" else NAV_TRUE
+    gp[GP.SIGMA_POSITION], gp[GP.SIGMA_VELOCITY] = settings.sigma_position, settings.sigma_velocity
+    gp[GP.GPS_PERIOD], gp[GP.ESTIMATOR_MEMORY] = settings.gps_period, settings.estimator_memory
+    gp[GP.SEED] = settings.seed
     return gp
 
 
@@ -218,6 +229,7 @@ class GuidedFlight:
     landing: np.ndarray
     model: object = field(repr=False)
     wind: np.ndarray = field(repr=False)
+    guidance_state: np.ndarray | None = field(default=None, repr=False)  # (N, state) at the end
 
     QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
         quantity("miss_m", "miss distance", "m", 1),
@@ -322,7 +334,7 @@ def fly(
             rec_brakes[j, good[-1] + 1 :] = rec_brakes[j, good[-1]]
             rec_phase[j, good[-1] + 1 :] = rec_phase[j, good[-1]]
     air = wind.at(-rec[:, :, S6.Z])
-    return GuidedFlight(t, rec, rec_brakes, rec_phase, status, stopped, landing, model, air)
+    return GuidedFlight(t, rec, rec_brakes, rec_phase, status, stopped, landing, model, air, gstate)
 
 
 @dataclass(frozen=True, eq=False)

@@ -26,6 +26,10 @@ from ramair.dynamics.eom import S6
 from ramair.dynamics.layout import Layout, Slot
 
 HOMING, LOITER, FINAL, FLARE = 0, 1, 2, 3
+NAV_TRUE, NAV_GPS = 0, 1
+#: The wind estimate is used once the courses it saw are this spread: the mean resultant
+#: length of their unit vectors below it (1: one course; 0: evenly around).
+SPREAD_NEEDED = 0.6
 #: The largest angle (rad) the final leg weaves off the line to the target.
 MAX_WEAVE = np.radians(50.0)
 #: Symmetric deflections tabulated for the final's glide control (GLIDE_U, GLIDE_W).
@@ -68,6 +72,12 @@ GUIDANCE_PARAMS = Layout(
             "glide_u", "m/s", "horizontal airspeed at GLIDE_POINTS brakes from 0 to glide_brake", 5
         ),
         Slot("glide_w", "m/s", "rate of descent at the same brakes", 5),
+        Slot("navigation", "—", "NAV_TRUE: the true state; NAV_GPS: GPS-like fixes"),
+        Slot("sigma_position", "m", "GPS position noise (σ, each axis)"),
+        Slot("sigma_velocity", "m/s", "GPS velocity noise (σ, each axis)"),
+        Slot("gps_period", "s", "time between GPS fixes"),
+        Slot("estimator_memory", "s", "time constant the wind estimator forgets over"),
+        Slot("seed", "—", "the navigation noise's seed (each drop adds its index)"),
         Slot("ground", "m", "ground elevation, m MSL"),
         Slot("reach", "m", "payload's depth below the canopy's quarter chord, m"),
     ),
@@ -86,6 +96,19 @@ GUIDANCE_STATE = Layout(
         Slot("final_e", "—", "direction of the final leg, east"),
         Slot("rate_cmd", "rad/s", "turn rate asked"),
         Slot("course_cmd", "rad", "ground course asked"),
+        Slot("fix_n", "m", "the last GPS fix: north"),
+        Slot("fix_e", "m", "… east"),
+        Slot("fix_h", "m", "… altitude (MSL)"),
+        Slot("fix_vn", "m/s", "… velocity north"),
+        Slot("fix_ve", "m/s", "… velocity east"),
+        Slot("fix_vd", "m/s", "… velocity down"),
+        Slot("fix_t", "s", "… its time"),
+        Slot("fixes", "—", "GPS fixes so far (the noise's counter)"),
+        Slot("ls", "—", "the wind estimator's normal equations (3 × 3, then 3)", 12),
+        Slot("spread", "—", "the estimator's weighted sums of cos χ, sin χ and the weight", 3),
+        Slot("wind_n", "m/s", "estimated wind, north"),
+        Slot("wind_e", "m/s", "estimated wind, east"),
+        Slot("wind_ok", "—", "1 once the estimate has its heading spread"),
     ),
 )
 GS = GUIDANCE_STATE.index
@@ -148,41 +171,45 @@ def ground_velocity(x):  # pragma: no cover - compiled
 def start_guidance(x, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
     """The guidance state of a drop starting at state x in a wind (m/s) at its height: the
     final leg into the wind, or, in calm air, along the line from the start to the target."""
+    for i in range(gs.size):
+        gs[i] = 0.0
     gs[GS.PHASE] = HOMING
     gs[GS.SIDE] = 1.0
     gs[GS.INTEGRAL] = 0.0
     gs[GS.BRAKE_L] = 0.0
     gs[GS.BRAKE_R] = 0.0
-    set_final_direction(x, wind_n, wind_e, gp, gs)
+    set_final_direction(x[S6.X], x[S6.Y], wind_n, wind_e, gp, gs, False)
 
 
 @njit(cache=True)
-def set_final_direction(x, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
-    """Aim the final leg into the wind (toward the air's source), or keep the line from the
-    canopy to the target when the wind is below `calm_wind`."""
+def set_final_direction(n, e, wind_n, wind_e, gp, gs, keep):  # pragma: no cover - compiled
+    """Aim the final leg into the wind (toward the air's source); below `calm_wind`, keep
+    the direction it has (`keep`), or take the line from (n, e) to the target."""
     speed = np.hypot(wind_n, wind_e)
     if speed >= gp[GP.CALM_WIND]:
         gs[GS.FINAL_N], gs[GS.FINAL_E] = -wind_n / speed, -wind_e / speed
-    else:
-        d = np.hypot(x[S6.X], x[S6.Y])
+    elif not keep:
+        d = np.hypot(n, e)
         if d > 1.0:
-            gs[GS.FINAL_N], gs[GS.FINAL_E] = -x[S6.X] / d, -x[S6.Y] / d
+            gs[GS.FINAL_N], gs[GS.FINAL_E] = -n / d, -e / d
         else:
             gs[GS.FINAL_N], gs[GS.FINAL_E] = 1.0, 0.0
 
 
 @njit(cache=True)
-def guide(x, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
+def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
     """One control period of guidance and control: update the guidance state `gs` of the
-    canopy at state x in the wind (m/s) at its height, and set its brakes (GS.BRAKE_L,
-    GS.BRAKE_R, rad) for the next `dt_control` s."""
-    n, e = x[S6.X], x[S6.Y]
-    height = -x[S6.Z] - gp[GP.GROUND] - gp[GP.REACH]  # of the payload
-    vn, ve, _ = ground_velocity(x)
+    canopy by its navigation solution `nav` (`navigate`) in the wind (m/s) it flies by,
+    and set its brakes (GS.BRAKE_L, GS.BRAKE_R, rad) for the next `dt_control` s."""
+    n, e = nav[0], nav[1]
+    height = nav[2] - gp[GP.GROUND] - gp[GP.REACH]  # of the payload
+    vn, ve = nav[3], nav[4]
+    phase = int(gs[GS.PHASE])
+    if phase == HOMING or phase == LOITER:  # into the wind where the canopy is now
+        set_final_direction(n, e, wind_n, wind_e, gp, gs, True)
     ground_speed = np.hypot(vn, ve)
     course = np.arctan2(ve, vn)
     fn, fe = gs[GS.FINAL_N], gs[GS.FINAL_E]
-    phase = int(gs[GS.PHASE])
     if phase != FLARE and height <= gp[GP.FLARE_HEIGHT]:
         phase = FLARE
     # the final leg: its ground speed into the wind and the height it takes from here
@@ -247,7 +274,7 @@ def guide(x, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
     rate = min(max(rate, -limit), limit)
     gs[GS.RATE_CMD] = rate
     # control: feedforward of the rate asked, PI on its error; + pulls the right side
-    err = rate - heading_rate(x)
+    err = rate - nav[6]
     gs[GS.INTEGRAL] += gp[GP.KI] * err * dt_control
     cap = gp[GP.MAX_ASYM]
     gs[GS.INTEGRAL] = min(max(gs[GS.INTEGRAL], -cap), cap)
@@ -276,6 +303,107 @@ def guide(x, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
         move = blend * (want - gs[slot])
         gs[slot] += min(max(move, -step), step)
     gs[GS.PHASE] = phase
+
+
+# --- navigation: the true state, or GPS-like fixes with a wind estimator ------------------
+
+
+@njit(cache=True)
+def _uniform(seed, k):  # pragma: no cover - compiled
+    """A uniform number in (0, 1): splitmix64 of the seed and the counter k (counter-based,
+    so that every drop's noise is its own whatever thread flies it)."""
+    z = np.uint64(seed) * np.uint64(0x9E3779B97F4A7C15) + np.uint64(k) + np.uint64(1)
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    z = z ^ (z >> np.uint64(31))
+    return (float(z >> np.uint64(11)) + 0.5) / 9007199254740992.0
+
+
+@njit(cache=True)
+def _normal(seed, k):  # pragma: no cover - compiled
+    """A standard normal number (Box–Muller of two of _uniform's)."""
+    u1, u2 = _uniform(seed, 2 * k), _uniform(seed, 2 * k + 1)
+    return np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2)
+
+
+@njit(cache=True)
+def navigate(x, t, index, gp, gs, nav):  # pragma: no cover - compiled
+    """The navigation solution the guidance flies by, into nav (north, east, altitude MSL,
+    velocity north, east, down; heading rate): the true state's, or — NAV_GPS — the last
+    GPS fix carried forward at its velocity, with the gyros' true heading rate. A fix
+    (every gps_period, the first at t = 0) also feeds the wind estimator while the canopy
+    homes or loiters unbraked (on the final the glide brakes change its airspeed). index: the
+    drop's index in its batch (its noise's seed is seed + index)."""
+    vn, ve, vd = ground_velocity(x)
+    nav[6] = heading_rate(x)
+    if int(gp[GP.NAVIGATION]) == NAV_TRUE:
+        nav[0], nav[1], nav[2] = x[S6.X], x[S6.Y], -x[S6.Z]
+        nav[3], nav[4], nav[5] = vn, ve, vd
+        return
+    if gs[GS.FIXES] == 0.0 or t - gs[GS.FIX_T] >= gp[GP.GPS_PERIOD] - 1e-9:
+        seed = gp[GP.SEED] + index
+        k = 6.0 * gs[GS.FIXES]
+        sp, sv = gp[GP.SIGMA_POSITION], gp[GP.SIGMA_VELOCITY]
+        gs[GS.FIX_N] = x[S6.X] + sp * _normal(seed, k)
+        gs[GS.FIX_E] = x[S6.Y] + sp * _normal(seed, k + 1)
+        gs[GS.FIX_H] = -x[S6.Z] + sp * _normal(seed, k + 2)
+        gs[GS.FIX_VN] = vn + sv * _normal(seed, k + 3)
+        gs[GS.FIX_VE] = ve + sv * _normal(seed, k + 4)
+        gs[GS.FIX_VD] = vd + sv * _normal(seed, k + 5)
+        gs[GS.FIX_T] = t
+        gs[GS.FIXES] += 1.0
+        # the estimator takes the glide at its one airspeed: not the final's braked glide
+        if gs[GS.PHASE] == HOMING or gs[GS.PHASE] == LOITER:
+            estimate_wind(gs[GS.FIX_VN], gs[GS.FIX_VE], gp[GP.GPS_PERIOD], gp, gs)
+    age = t - gs[GS.FIX_T]
+    nav[0] = gs[GS.FIX_N] + gs[GS.FIX_VN] * age
+    nav[1] = gs[GS.FIX_E] + gs[GS.FIX_VE] * age
+    nav[2] = gs[GS.FIX_H] - gs[GS.FIX_VD] * age
+    nav[3], nav[4], nav[5] = gs[GS.FIX_VN], gs[GS.FIX_VE], gs[GS.FIX_VD]
+
+
+@njit(cache=True)
+def estimate_wind(vn, ve, dt, gp, gs):  # pragma: no cover - compiled
+    """Feed one ground velocity (m/s) to the wind estimator: at a constant airspeed V_a,
+    |v_g − W| = V_a, so |v_g|² = 2 W·v_g + (V_a² − |W|²), linear in (W_n, W_e, c); least
+    squares over the fixes, forgetting over estimator_memory s. The estimate (GS.WIND_N,
+    GS.WIND_E) is used once the courses seen are spread (SPREAD_NEEDED)."""
+    keep = np.exp(-dt / gp[GP.ESTIMATOR_MEMORY])
+    row = (2.0 * vn, 2.0 * ve, 1.0)
+    y = vn * vn + ve * ve
+    for i in range(3):
+        for k in range(3):
+            gs[GS.LS + 3 * i + k] = keep * gs[GS.LS + 3 * i + k] + row[i] * row[k]
+        gs[GS.LS + 9 + i] = keep * gs[GS.LS + 9 + i] + row[i] * y
+    speed = np.hypot(vn, ve)
+    if speed > 0.1:
+        gs[GS.SPREAD] = keep * gs[GS.SPREAD] + vn / speed
+        gs[GS.SPREAD + 1] = keep * gs[GS.SPREAD + 1] + ve / speed
+        gs[GS.SPREAD + 2] = keep * gs[GS.SPREAD + 2] + 1.0
+    weight = gs[GS.SPREAD + 2]
+    if weight <= 0.0:
+        return
+    resultant = np.hypot(gs[GS.SPREAD], gs[GS.SPREAD + 1]) / weight
+    if resultant >= SPREAD_NEEDED:
+        return
+    a = gs[GS.LS : GS.LS + 9].reshape(3, 3)
+    det = np.linalg.det(a)
+    if abs(det) < 1e-12 * (abs(a[0, 0] * a[1, 1] * a[2, 2]) + 1e-300):
+        return
+    sol = np.linalg.solve(a, gs[GS.LS + 9 : GS.LS + 12])
+    gs[GS.WIND_N], gs[GS.WIND_E] = sol[0], sol[1]
+    gs[GS.WIND_OK] = 1.0
+
+
+@njit(cache=True)
+def guidance_wind(wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
+    """The wind the guidance flies by: the true one (NAV_TRUE), or the estimate once it
+    has its spread and calm air until then (NAV_GPS)."""
+    if int(gp[GP.NAVIGATION]) == NAV_TRUE:
+        return wind_n, wind_e
+    if gs[GS.WIND_OK] != 0.0:
+        return gs[GS.WIND_N], gs[GS.WIND_E]
+    return 0.0, 0.0
 
 
 keep_cache_current(globals())

@@ -321,17 +321,10 @@ def load_mission(path: str | Path) -> Mission:
             "is held at its last value"
         )
     guidance = GuidanceSettings.from_tables(
-        _table(data, "guidance", required=False), _table(data, "control", required=False)
+        _table(data, "guidance", required=False),
+        _table(data, "control", required=False),
+        _table(data, "navigation", required=False),
     )
-    navigation = _table(data, "navigation", required=False)
-    check_keys(navigation, {"source"}, "navigation")
-    if navigation.get("source", "true") != "true":
-        raise InputError(
-            "navigation.source",
-            navigation.get("source"),
-            "must be true (the true state; GPS-like navigation with a wind estimator is "
-            "not built yet)",
-        )
     model = data.get("model", "6dof")
     if model not in ("6dof", "9dof"):
         raise InputError("model", model, "must be 6dof or 9dof")

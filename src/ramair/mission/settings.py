@@ -45,6 +45,12 @@ class GuidanceSettings:
     turn_margin: float = 5.0
     calm_wind: float = 0.5
     glide_brake: float = 0.5  # of full brakes: the final's glide control's range
+    navigation: str = "true"  # or "gps": GPS-like fixes and a wind estimator ([navigation])
+    sigma_position: float = 3.0
+    sigma_velocity: float = 0.1
+    gps_period: float = 0.2
+    estimator_memory: float = 60.0
+    seed: int = 0
 
     #: (field, file key, low, high, unit): the file's limits.
     LIMITS: ClassVar[tuple] = (
@@ -70,8 +76,19 @@ class GuidanceSettings:
         {"dead_band", "max_rate", "max_asym", "brake_rate", "flare_brake"}
     )
 
+    #: The `[navigation]` table: (field, key, low, high, unit), beside `source`.
+    NAVIGATION: ClassVar[tuple] = (
+        ("sigma_position", "sigma_position_m", 0.0, 100.0, "m"),
+        ("sigma_velocity", "sigma_velocity_m_s", 0.0, 10.0, "m/s"),
+        ("gps_period", "period_s", 0.02, 10.0, "s"),
+        ("estimator_memory", "memory_s", 1.0, 3600.0, "s"),
+        ("seed", "seed", 0, 2**31 - 1, ""),
+    )
+
     @classmethod
-    def from_tables(cls, guidance: dict, control: dict) -> GuidanceSettings:
+    def from_tables(
+        cls, guidance: dict, control: dict, navigation: dict | None = None
+    ) -> GuidanceSettings:
         """Settings from a mission's `[guidance]` and `[control]` tables (keys as LIMITS
         name them: CONTROL_KEYS in [control], the rest in [guidance])."""
         keys = {key: (name, low, high, unit) for name, key, low, high, unit in cls.LIMITS}
@@ -84,6 +101,20 @@ class GuidanceSettings:
                 raise InputError(where, table, f"must be a table ([{where}])")
             check_keys(table, allowed, where)
             values.update(cls._values(table, where, keys))
+        navigation = dict(navigation or {})
+        if not isinstance(navigation, dict):
+            raise InputError("navigation", navigation, "must be a table ([navigation])")
+        source = navigation.pop("source", "true")
+        if source not in ("true", "gps"):
+            raise InputError("navigation.source", source, "must be true or gps")
+        values["navigation"] = source
+        nav_keys = {key: (name, low, high, unit) for name, key, low, high, unit in cls.NAVIGATION}
+        check_keys(navigation, set(nav_keys), "navigation")
+        values.update(cls._values(navigation, "navigation", nav_keys))
+        if "seed" in values:
+            if values["seed"] != int(values["seed"]):
+                raise InputError("navigation.seed", values["seed"], "must be a whole number")
+            values["seed"] = int(values["seed"])
         period = values.get("control_period", cls.control_period)
         steps = period / GUIDED_DT
         if abs(steps - round(steps)) > 1e-9:
