@@ -193,3 +193,39 @@ def test_bad_guidance_values_are_refused(tmp_path, table, text, field):
     assert result.exit_code == 2, result.stdout + result.stderr
     assert field in result.stderr
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(
+    ("mission", "within"),
+    [("standard-35000ft-20km.toml", 50.0), ("standard-25000ft.toml", 100.0)],
+    ids=["calm, 35,000 ft, 20 km", "the shipped sounding, 25,000 ft, at the CARP"],
+)
+def test_the_standard_system_lands_the_shipped_missions(mission, within):
+    """§1's drops: from 35,000 ft with a 20 km offset in calm air, within 50 m (measured
+    43 m); over the shipped sounding from 25,000 ft released at the CARP, within 100 m
+    (measured 42 m); the flare's touchdown descends slower than the glide."""
+    from ramair.mission import load_mission
+    from ramair.mission.flight import fly_mission
+
+    result = fly_mission(load_mission(EXAMPLES / "missions" / mission), record_every=200)
+    data = result.to_dict()
+    assert data["status"] == "landed"
+    assert data["miss_m"] < within
+    assert data["touchdown"]["w"] < 0.8 * result.gp[GP.SINK]
+
+
+def test_the_standard_system_in_a_light_wind(small):
+    """From 35,000 ft and 20 km in a steady 4 m/s wind from the west, over sea-level
+    ground: within 50 m (measured 7 m), the last leg into the wind."""
+    system = load_system(EXAMPLES / "standard-300m2.toml")
+    h0 = 10_668.0
+    model = build_model(system, "6dof", h0, environment=Environment(ground=0.0))
+    gp = guidance_params(model, GuidanceSettings(), 0.0)
+    x0, _ = model.equilibrium(0.0, h0, heading=math.pi)
+    x0 = x0.copy()
+    x0[S6.X] = 20_000.0
+    f = fly(model, x0, gp, wind=_wind(4.0, 90.0), duration=3000.0, record_every=100)
+    td = f.touchdown()
+    assert td.miss < 50.0
+    into = math.radians(270.0)
+    assert abs((td.heading - into + math.pi) % (2 * math.pi) - math.pi) < math.radians(30)

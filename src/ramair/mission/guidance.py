@@ -37,6 +37,9 @@ GLIDE_POINTS = 5
 #: The turn rate asked stays this fraction inside the spiral boundary: the rate flown
 #: overshoots the rate asked by some 5 % in the S-turns' reversals.
 SPIRAL_MARGIN = 0.85
+#: The final joins its line into the wind aiming this fraction of the target's distance
+#: ahead along it (at least 30 m): the landing on the line, heading into the wind.
+LOOK_AHEAD = 0.5
 #: The final's glide control lets the brakes go at this many flare heights.
 RELEASE = 3.0
 #: The final's glide control brakes only within this course error (rad): braked, a turn
@@ -253,6 +256,12 @@ def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compil
         # cos β = (height the steepest glide needs)/(height), at most MAX_WEAVE, to either
         # side in turn
         target_course = np.arctan2(-e, -n)
+        ahead = -(n * fn + e * fe)  # the target's distance ahead along the final line, m
+        windy = np.hypot(wind_n, wind_e) >= gp[GP.CALM_WIND]
+        if windy and ahead > 0.0:  # onto the line into the wind, converging as it nears
+            cross = -n * fe + e * fn  # right of the line, m
+            look = max(LOOK_AHEAD * ahead, 30.0)
+            target_course = np.arctan2(fe, fn) - np.arctan2(cross, look)
         steepest = _glide_height(gp, GLIDE_POINTS - 1, along_wind, to_target)
         # a weave only once the turn toward the target is done: a reversal asked in the
         # middle of that turn sends a slow-turning canopy round a loop

@@ -42,7 +42,7 @@ class GuidanceSettings:
     brake_rate: float = math.radians(40.0)
     lag: float = 0.2
     flare_brake: float | None = None  # default: full brakes
-    turn_margin: float = 5.0
+    turn_margin: float = 8.0
     calm_wind: float = 0.5
     glide_brake: float = 0.5  # of full brakes: the final's glide control's range
     navigation: str = "true"  # or "gps": GPS-like fixes and a wind estimator ([navigation])
