@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 
 from ramair.compiled import keep_cache_current
-from ramair.dynamics.eom import S6
+from ramair.dynamics.eom import S6, _rotation
 from ramair.dynamics.layout import Layout, Slot
 
 HOMING, LOITER, FINAL, FLARE = 0, 1, 2, 3
@@ -159,15 +159,17 @@ def heading_rate(x):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def ground_velocity(x):  # pragma: no cover - compiled
-    """The canopy's north, east and down velocity (m/s) of a state."""
-    cph, sph = np.cos(x[S6.PHI]), np.sin(x[S6.PHI])
-    cth, sth = np.cos(x[S6.THETA]), np.sin(x[S6.THETA])
-    cps, sps = np.cos(x[S6.PSI]), np.sin(x[S6.PSI])
+    """The canopy's north, east and down velocity (m/s) of a state: R_bnᵀ (u, v, w)."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rotation(
+        np.cos(x[S6.PHI]),
+        np.sin(x[S6.PHI]),
+        np.cos(x[S6.THETA]),
+        np.sin(x[S6.THETA]),
+        np.cos(x[S6.PSI]),
+        np.sin(x[S6.PSI]),
+    )
     u, v, w = x[S6.U], x[S6.V], x[S6.W]
-    vn = cth * cps * u + (sph * sth * cps - cph * sps) * v + (cph * sth * cps + sph * sps) * w
-    ve = cth * sps * u + (sph * sth * sps + cph * cps) * v + (cph * sth * sps - sph * cps) * w
-    vd = -sth * u + sph * cth * v + cph * cth * w
-    return vn, ve, vd
+    return r00 * u + r10 * v + r20 * w, r01 * u + r11 * v + r21 * w, r02 * u + r12 * v + r22 * w
 
 
 @njit(cache=True)
