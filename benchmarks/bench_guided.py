@@ -1,9 +1,9 @@
 """Throughput of guided flight. Run: python benchmarks/bench_guided.py [N]
 
 N guided drops of the standard system from 25,000 ft (7,620 m) over sea-level ground, each
-from its own offset, flown in one compiled batch with the guidance inside the kernel,
-recording every 50 s only (the nearest today to a touchdown-only output); beside them the
-same drops flown with the brakes held at zero for as long (the guidance's overhead).
+from its own offset, flown in one compiled batch with the guidance inside the kernel, in the
+touchdown-only mode; beside them the same drops flown with the brakes held at zero for as
+long (the guidance's overhead).
 """
 
 from __future__ import annotations
@@ -40,13 +40,13 @@ def main(n: int = 1000) -> None:
     states[:, S6.PSI] = bearing + np.pi
     fly(model, states[:2], gp, duration=10.0)  # compile or load
     t0 = time.perf_counter()
-    f = fly(model, states, gp, duration=1500.0, record_every=2500)
+    f = fly(model, states, gp, duration=1500.0, touchdown_only=True)
     guided = time.perf_counter() - t0
     landed = f.status == 1
     flown = np.where(landed, f.stopped_at, 1500.0)
     steps = float(np.sum(flown) / 0.02)
     misses = np.array([f.touchdown(k).miss for k in np.flatnonzero(landed)])
-    size = f.states.nbytes / n + f.brakes.nbytes / n + f.phases.nbytes / n
+    size = sum(a.nbytes for a in (f.states, f.brakes, f.phases, f.landing, f.guidance_state)) / n
     print(
         f"{n} guided drops from 7,620 m: {guided:.1f} s = {steps / guided:,.0f} steps/s "
         f"({steps:.2e} steps); {int(landed.sum())} landed, miss median {np.median(misses):.0f} m, "

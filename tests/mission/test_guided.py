@@ -229,3 +229,51 @@ def test_the_standard_system_in_a_light_wind(small):
     assert td.miss < 50.0
     into = math.radians(270.0)
     assert abs((td.heading - into + math.pi) % (2 * math.pi) - math.pi) < math.radians(30)
+
+
+def test_a_batch_of_different_drops_flies_each_as_alone(small):
+    """One compiled call with each drop's own payload mass, guidance parameters and wind
+    profile: every drop lands where it lands flown alone, to the last bit; in the
+    touchdown-only mode the touchdowns are the same and a drop's records are one row. (A
+    changed rigging changes the lines' tables, which a batch shares: refused.)"""
+    import dataclasses
+
+    model, gp = small
+    system = model.system
+    heavier = dataclasses.replace(
+        system, payload=dataclasses.replace(system.payload, mass=1.4 * system.payload.mass)
+    )
+    other = build_model(heavier, "6dof", H0, environment=Environment(ground=0.0))
+    gp2 = guidance_params(other, GuidanceSettings(), 0.0)
+    x1, x2 = _start(model), _start(other)
+    x2[S6.Y] = 800.0
+    winds = [_wind(3.0, 45.0), _wind(5.0, 200.0)]
+    batch = fly(
+        [model, other], np.stack([x1, x2]), np.stack([gp, gp2]), wind=winds, duration=1200.0
+    )
+    alone = [
+        fly(model, x1, gp, wind=winds[0], duration=1200.0),
+        fly(other, x2, gp2, wind=winds[1], duration=1200.0),
+    ]
+    for k in range(2):
+        assert np.array_equal(batch.landing[k], alone[k].landing[0])
+        assert batch.touchdown(k) == alone[k].touchdown(0)
+    assert batch.touchdown(0) != batch.touchdown(1)
+    quick = fly(
+        [model, other],
+        np.stack([x1, x2]),
+        np.stack([gp, gp2]),
+        wind=winds,
+        duration=1200.0,
+        touchdown_only=True,
+    )
+    assert quick.states.shape[1] == 1
+    assert np.array_equal(quick.landing, batch.landing)
+    from ramair.errors import InputError
+
+    rigged = dataclasses.replace(
+        system, rigging=dataclasses.replace(system.rigging, angle=system.rigging.angle + 0.02)
+    )
+    rerigged = build_model(rigged, "6dof", H0, environment=Environment(ground=0.0))
+    with pytest.raises(InputError, match="tables"):
+        fly([model, rerigged], np.stack([x1, x1]), gp)

@@ -60,19 +60,21 @@ def _fly_one(
     wv, wg, wr = np.empty(3), np.empty(3), np.empty(3)
     ct, cv = np.zeros(1), np.zeros((1, 2))
     nav = np.empty(7)
-    gj, gsj = gusts[j], gstate[j]
-    reach = prm[PA.REACH]
+    # this drop's own: gusts, guidance state and parameters, dynamics parameters, wind
+    gj, gsj, gpj, pj = gusts[j], gstate[j], gp[j], prm[j]
+    wh, wvj = wind_h[j], wind_v[j]
+    reach = pj[PA.REACH]
     for i in range(n):
         rec[j, 0, i] = x[i]
     for s in range(nsteps):
         t = s * dt
         if s % period == 0:
-            wind_at(t, -x[S6.Z], gj, wind_h, wind_v, wv, wg, wr)
+            wind_at(t, -x[S6.Z], gj, wh, wvj, wv, wg, wr)
             if s == 0:
-                start_guidance(x, 0.0, 0.0, gp, gsj)  # the final leg from the line flown
-            navigate(x, t, j, gp, gsj, nav)
-            wn, we = guidance_wind(wv[0], wv[1], gp, gsj)
-            guide(nav, period * dt, wn, we, gp, gsj)
+                start_guidance(x, 0.0, 0.0, gpj, gsj)  # the final leg from the line flown
+            navigate(x, t, j, gpj, gsj, nav)
+            wn, we = guidance_wind(wv[0], wv[1], gpj, gsj)
+            guide(nav, period * dt, wn, we, gpj, gsj)
             cv[0, 0], cv[0, 1] = gsj[GS.BRAKE_L], gsj[GS.BRAKE_R]
             ct[0] = t
         if s == 0:
@@ -80,8 +82,8 @@ def _fly_one(
             rec_phase[j, 0] = gsj[GS.PHASE]
         for i in range(n):
             prev[i] = x[i]
-        step_one(kind, x, t, dt, ct, cv, gj, wind_h, wind_v, prm, tab, kd, ksum, tmp, air, work)
-        code = stop_code(kind, x, prm, reach)
+        step_one(kind, x, t, dt, ct, cv, gj, wh, wvj, pj, tab, kd, ksum, tmp, air, work)
+        code = stop_code(kind, x, pj, reach)
         if (s + 1) % every == 0 or code != RUNNING:
             slot = (s + 1 + every - 1) // every
             if slot < rec.shape[1]:
@@ -93,8 +95,8 @@ def _fly_one(
             status[j] = code
             f = 1.0
             if code == GROUND:  # the touchdown within the step: payload altitude linear in t
-                a0 = payload_altitude_of(kind, prev, prm) - prm[PA.GROUND]
-                a1 = payload_altitude_of(kind, x, prm) - prm[PA.GROUND]
+                a0 = payload_altitude_of(kind, prev, pj) - pj[PA.GROUND]
+                a1 = payload_altitude_of(kind, x, pj) - pj[PA.GROUND]
                 f = a0 / (a0 - a1) if a0 > a1 else 1.0
             for i in range(n):
                 landing[j, i] = prev[i] + f * (x[i] - prev[i])
@@ -110,9 +112,11 @@ def run_guided(
     rec, rec_brakes, rec_phase, status, stopped_at, landing,
 ):  # fmt: skip  # pragma: no cover
     """Fly every drop of `states` (N × the model's state) up to `nsteps` steps of `dt` s,
-    the guidance (parameters gp, per-drop state gstate) setting the brakes every `period`
-    steps; record every `every` steps (rec, rec_brakes, rec_phase: [:, 0] the start);
-    on the ground, the state at touchdown into `landing` and its time into stopped_at."""
+    each with its own dynamics parameters prm[j], guidance parameters gp[j], wind profile
+    (wind_h[j], wind_v[j]) and gusts, the guidance (per-drop state gstate) setting the
+    brakes every `period` steps; record every `every` steps (rec, rec_brakes, rec_phase:
+    [:, 0] the start; as many as they hold); on the ground, the state at touchdown into
+    `landing` and its time into stopped_at."""
     for j in prange(states.shape[0]):
         _fly_one(
             kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp,
@@ -230,6 +234,7 @@ class GuidedFlight:
     model: object = field(repr=False)
     wind: np.ndarray = field(repr=False)
     guidance_state: np.ndarray | None = field(default=None, repr=False)  # (N, state) at the end
+    models: tuple = field(default=(), repr=False)  # each drop's model (all `model` if empty)
 
     QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
         quantity("miss_m", "miss distance", "m", 1),
@@ -251,7 +256,8 @@ class GuidedFlight:
         if int(self.status[k]) != GROUND:
             raise AnalysisError(f"the guided drop did not land: {STATUS_TEXT[int(self.status[k])]}")
         x = self.landing[k][None]
-        r_p, v_p = self.model.payload_body(x)
+        model = self.models[k] if self.models else self.model
+        r_p, v_p = model.payload_body(x)
         from ramair.frames import body_to_ned
 
         rot = body_to_ned(x[0, S6.PHI], x[0, S6.THETA], x[0, S6.PSI])
@@ -270,34 +276,78 @@ class GuidedFlight:
         return [PHASE_NAMES[int(p)] for p in self.phases[k]]
 
 
+def _per_drop(values, n: int, field_name: str) -> list:
+    """One value for every drop, or one each (N of them)."""
+    if isinstance(values, list | tuple):
+        if len(values) != n:
+            raise InputError(field_name, len(values), f"give one, or one per drop ({n})")
+        return list(values)
+    return [values] * n
+
+
+def _winds(winds: list, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The drops' wind profiles as (N × K) altitudes and (N × K × 3) velocities: a shorter
+    profile is carried on above its top (its last velocity, altitudes 1 m apart), which is
+    what the compiled wind does beyond a profile's ends."""
+    k = max(w.altitude.size for w in winds)
+    h, v = np.empty((n, k)), np.empty((n, k, 3))
+    for j, w in enumerate(winds):
+        m = w.altitude.size
+        h[j, :m], v[j, :m] = w.altitude, w.velocity
+        h[j, m:] = w.altitude[-1] + np.arange(1, k - m + 1)
+        v[j, m:] = w.velocity[-1]
+    return h, v
+
+
 def fly(
     model,
     initial: np.ndarray,
-    gp: np.ndarray,
+    gp,
     wind=None,
     duration: float = 3600.0,
     dt: float = 0.02,
     period: float = 0.2,
     record_every: int = 50,
     gusts=None,
+    touchdown_only: bool = False,
 ) -> GuidedFlight:
-    """Fly N guided drops of `model` from `initial` (N × state, or one state: positions
-    north-east of the target, m) with the guidance parameters `gp` (`guidance_params`) in
-    the steady `wind` profile (default calm), for at most `duration` s."""
+    """Fly N guided drops from `initial` (N × state, or one state: positions north-east of
+    the target, m) for at most `duration` s, in one compiled call.
+
+    model: one dynamics model for all, or one per drop — of one kind and one set of tables
+    (varied masses, rigging, joints: `dataclasses.replace` or `from_system` of each);
+    gp: the guidance parameters (`guidance_params`), one vector or one per drop; wind: a
+    steady profile (default calm), or one per drop; touchdown_only: record the start and
+    the touchdown alone (`landing`), kilobytes a drop whatever the duration."""
     from ramair.dynamics.integrate import _gusts
     from ramair.wind import WindProfile
 
     x = np.array(initial, dtype=float, ndmin=2)
-    size = model.state_layout.size
+    n = x.shape[0]
+    models = _per_drop(model, n, "model")
+    first = models[0]
+    size = first.state_layout.size
     if x.shape[1] != size:
-        raise InputError("initial", x.shape, f"must be N × {size} states of the {model.name}")
+        raise InputError("initial", x.shape, f"must be N × {size} states of the {first.name}")
+    for other in models[1:]:
+        if other.kind != first.kind or not all(
+            a is b or np.array_equal(a, b) for a, b in zip(other.tables, first.tables, strict=True)
+        ):
+            raise InputError(
+                "model", other.name, "the drops of a batch share one model kind and its tables"
+            )
+    gps = np.asarray(gp, dtype=float)
+    gps = np.ascontiguousarray(np.broadcast_to(gps, (n, gps.shape[-1])))
+    if gps.shape[1] != GUIDANCE_PARAMS.size:
+        raise InputError("gp", gps.shape, f"must be {GUIDANCE_PARAMS.size} guidance parameters")
     steps = round(period / dt)
     if steps < 1 or abs(steps * dt - period) > 1e-9:
         raise InputError("control_period", period, f"must be a whole number of steps of {dt:g} s")
-    n = x.shape[0]
     nsteps = round(duration / dt)
-    wind = wind or WindProfile.calm()
-    nrec = nsteps // record_every + 1
+    winds = [w or WindProfile.calm() for w in _per_drop(wind, n, "wind")]
+    wind_h, wind_v = _winds(winds, n)
+    prm = np.ascontiguousarray(np.stack([m.params for m in models]))
+    nrec = 1 if touchdown_only else nsteps // record_every + 1
     rec = np.full((n, nrec, size), np.nan)
     rec_brakes = np.full((n, nrec, 2), np.nan)
     rec_phase = np.full((n, nrec), np.nan)
@@ -306,18 +356,18 @@ def fly(
     landing = np.full((n, size), np.nan)
     gstate = np.zeros((n, GUIDANCE_STATE.size))
     run_guided(
-        model.kind,
+        first.kind,
         x,
         dt,
         nsteps,
         steps,
-        record_every,
+        nsteps + 1 if touchdown_only else record_every,
         _gusts(gusts, n),
-        np.asarray(wind.altitude, dtype=float),
-        np.ascontiguousarray(wind.velocity, dtype=float),
-        model.params,
-        model.tables,
-        np.asarray(gp, dtype=float),
+        wind_h,
+        wind_v,
+        prm,
+        first.tables,
+        gps,
         gstate,
         rec,
         rec_brakes,
@@ -333,8 +383,10 @@ def fly(
             rec[j, good[-1] + 1 :] = rec[j, good[-1]]
             rec_brakes[j, good[-1] + 1 :] = rec_brakes[j, good[-1]]
             rec_phase[j, good[-1] + 1 :] = rec_phase[j, good[-1]]
-    air = wind.at(-rec[:, :, S6.Z])
-    return GuidedFlight(t, rec, rec_brakes, rec_phase, status, stopped, landing, model, air, gstate)
+    air = np.stack([w.at(-rec[j, :, S6.Z]) for j, w in enumerate(winds)])
+    return GuidedFlight(
+        t, rec, rec_brakes, rec_phase, status, stopped, landing, first, air, gstate, tuple(models)
+    )
 
 
 @dataclass(frozen=True, eq=False)
