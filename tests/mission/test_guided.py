@@ -203,7 +203,7 @@ def test_bad_guidance_values_are_refused(tmp_path, table, text, field):
 def test_the_standard_system_lands_the_shipped_missions(mission, within):
     """§1's drops: from 35,000 ft with a 20 km offset in calm air, within 50 m (measured
     43 m); over the shipped sounding from 25,000 ft released at the CARP, within 100 m
-    (measured 42 m); the flare's touchdown descends slower than the glide."""
+    (measured 57 m); the flare's touchdown descends slower than the glide."""
     from ramair.mission import load_mission
     from ramair.mission.flight import fly_mission
 
@@ -216,7 +216,7 @@ def test_the_standard_system_lands_the_shipped_missions(mission, within):
 
 def test_the_standard_system_in_a_light_wind(small):
     """From 35,000 ft and 20 km in a steady 4 m/s wind from the west, over sea-level
-    ground: within 50 m (measured 7 m), the last leg into the wind."""
+    ground: within 50 m (measured 17 m), the last leg into the wind."""
     system = load_system(EXAMPLES / "standard-300m2.toml")
     h0 = 10_668.0
     model = build_model(system, "6dof", h0, environment=Environment(ground=0.0))
