@@ -161,7 +161,14 @@ def guidance_params(model, settings: GuidanceSettings, ground: float) -> np.ndar
 
     system = model.system
     low = ground + 200.0
-    t = trim(system, 0.0, low, aero=model.aero)
+    # the trimmed glides at brakes from 0 to the glide control's largest: the first is the
+    # unbraked glide the final's timing, the S-turns and the sink are taken from
+    glide_brake = settings.glide_brake * system.brakes.max
+    glides = [
+        trim(system, float(b), low, aero=model.aero)
+        for b in np.linspace(0.0, glide_brake, GLIDE_POINTS)
+    ]
+    t = glides[0]
     brake = settings.flare_brake if settings.flare_brake is not None else system.brakes.max
     gp = GUIDANCE_PARAMS.zeros()
     gain = turn_gain(system, low)
@@ -188,9 +195,8 @@ def guidance_params(model, settings: GuidanceSettings, ground: float) -> np.ndar
     )
     gp[GP.SINK], gp[GP.AIRSPEED] = t.w, t.u
     # the final's glide control: the trimmed glide at brakes from 0 to half of full
-    gp[GP.GLIDE_BRAKE] = settings.glide_brake * system.brakes.max
-    for k, b in enumerate(np.linspace(0.0, gp[GP.GLIDE_BRAKE], GLIDE_POINTS)):
-        braked = trim(system, float(b), low, aero=model.aero)
+    gp[GP.GLIDE_BRAKE] = glide_brake
+    for k, braked in enumerate(glides):
         gp[GP.GLIDE_U + k], gp[GP.GLIDE_W + k] = braked.u, braked.w
     gp[GP.TURN_MARGIN], gp[GP.CALM_WIND] = settings.turn_margin, settings.calm_wind
     gp[GP.GROUND] = ground
@@ -456,7 +462,9 @@ def fly_mission(mission, dt: float = 0.02, record_every: int = 25) -> MissionFli
     gp = guidance_params(model, mission.guidance, env.ground)
     profile = tabulated(env.wind, np.linspace(env.ground - 10.0, top + 10.0, 800))
     # time enough to glide down at the braked sink's worst, and some
-    duration = 3.0 * (top - env.ground) / float(np.min(gp[GP.GLIDE_W : GP.GLIDE_W + 5])) + 600.0
+    duration = (
+        3.0 * (top - env.ground) / float(np.min(gp[GP.GLIDE_W : GP.GLIDE_W + GLIDE_POINTS])) + 600.0
+    )
     flight = fly(
         model,
         x0,

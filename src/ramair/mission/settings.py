@@ -101,9 +101,9 @@ class GuidanceSettings:
                 raise InputError(where, table, f"must be a table ([{where}])")
             check_keys(table, allowed, where)
             values.update(cls._values(table, where, keys))
-        navigation = dict(navigation or {})
-        if not isinstance(navigation, dict):
+        if navigation is not None and not isinstance(navigation, dict):
             raise InputError("navigation", navigation, "must be a table ([navigation])")
+        navigation = dict(navigation or {})  # a copy: `source` is taken out of it
         source = navigation.pop("source", "true")
         if source not in ("true", "gps"):
             raise InputError("navigation.source", source, "must be true or gps")
