@@ -28,6 +28,7 @@ SOURCES = (
     "ramair.inflation.kernel",
     "ramair.mission.flight",
     "ramair.mission.guidance",
+    "ramair.mission.reduced",
     "ramair.noise",
     "ramair.turbulence",
     "ramair.wind",

@@ -38,6 +38,16 @@ def normal(seed, k):  # pragma: no cover - compiled
     return np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2)
 
 
+@njit(cache=True, inline="always")
+def normal_pair(seed, k):  # pragma: no cover - compiled
+    """Two independent standard normal numbers from the uniforms `normal(seed, k)` takes:
+    Box–Muller's cosine (which is `normal(seed, k)`) and its sine — half the logarithms
+    and square roots a number."""
+    u1, u2 = uniform(seed, 2 * k), uniform(seed, 2 * k + 1)
+    r, angle = np.sqrt(-2.0 * np.log(u1)), 2.0 * np.pi * u2
+    return r * np.cos(angle), r * np.sin(angle)
+
+
 @njit(cache=True)
 def stream_seed(seed, stream):  # pragma: no cover - compiled
     """The seed of stream `stream` of a drop seeded `seed` (a float or int < 2⁵³), itself

@@ -24,7 +24,7 @@ from numba import njit
 
 from ramair.compiled import keep_cache_current
 from ramair.dynamics.layout import Layout, Slot
-from ramair.noise import TURBULENCE_STREAM, normal, stream_seed
+from ramair.noise import TURBULENCE_STREAM, normal, normal_pair, stream_seed
 
 SQRT3 = np.sqrt(3.0)
 
@@ -36,7 +36,7 @@ TURBULENCE_STATE = Layout(
         Slot("z_v2", "—", "the v cascade's second lag"),
         Slot("z_w1", "—", "the w cascade's first lag"),
         Slot("z_w2", "—", "the w cascade's second lag"),
-        Slot("draws", "—", "normal numbers drawn so far (the noise's counter)"),
+        Slot("draws", "—", "the noise's counter: normal numbers, or pairs of them, drawn"),
         Slot("seed", "—", "the stream's seed"),
     ),
 )
@@ -113,9 +113,10 @@ def advance_turbulence(z, dt, speed, h, table_h, table_p, scale, out):  # pragma
     along the path, across it and down (m/s) into out."""
     v = max(speed, 0.1)
     s, k = z[TS.SEED], z[TS.DRAWS]
-    n0, n1, n2, n3, n4 = (normal(s, k), normal(s, k + 1), normal(s, k + 2),
-                          normal(s, k + 3), normal(s, k + 4))  # fmt: skip
-    z[TS.DRAWS] = k + 5.0
+    n0, n1 = normal_pair(s, k)
+    n2, n3 = normal_pair(s, k + 1)
+    n4, _ = normal_pair(s, k + 2)
+    z[TS.DRAWS] = k + 3.0
     _lag(z, TS.Z_U, v * dt / _table(h, table_h, table_p, 3), n0)
     _cascade(z, TS.Z_V1, v * dt / _table(h, table_h, table_p, 4), n1, n2)
     _cascade(z, TS.Z_W1, v * dt / _table(h, table_h, table_p, 5), n3, n4)

@@ -198,7 +198,15 @@ def test_mutated_guided_mission(wind, json_out, data):
 @settings(max_examples=examples(3, 20))
 @given(turbulence=st.sampled_from(TURBULENCE_LEVELS), data=st.data())
 def test_mutated_montecarlo_mission(turbulence, data):
-    """`ramair montecarlo -n 2` on the small guided mission with its [dispersion] (and the
-    rest) mutated: two drops or one line naming the bad field."""
+    """`ramair montecarlo -n 2 [--plant P]` on the small guided mission with its
+    [dispersion] (and the rest) mutated: two drops or one line naming the bad field."""
     dispersion = {"turbulence": turbulence, "release_sigma_m": 30.0}
-    _fly_guided(data, ["montecarlo", "-n", "2", "--json"], {"dispersion": dispersion})
+    plants = [
+        [],
+        ["--plant", "reduced"],
+        ["--plant", "6dof"],
+        ["--plant", "rigid"],
+        ["--plant", ""],
+    ]
+    plant = data.draw(st.sampled_from(plants), label="plant")
+    _fly_guided(data, ["montecarlo", "-n", "2", "--json", *plant], {"dispersion": dispersion})

@@ -54,7 +54,9 @@ def test_a_resumed_study_equals_one_run(study, tmp_path, monkeypatch):
         f.write("4,12.5,")  # and in the middle of writing a row
     resumed = mc.run(study, 5, path)
     assert resumed == straight
-    indices = [int(line.split(",")[0]) for line in path.read_text().splitlines()[4:]]
+    indices = [
+        int(line.split(",")[0]) for line in path.read_text().splitlines()[len(study.header()) + 1 :]
+    ]
     assert sorted(indices) == list(range(5))  # none lost, none twice
     # a study already complete flies nothing more
     assert mc.run(study, 5, path) == straight
@@ -153,7 +155,8 @@ def test_ramair_montecarlo_writes_resumes_and_refuses(tmp_path):
     assert data["n"] == 3 and data["seed"] == 5
     rows_file = out / "small-guided-light-wind-montecarlo.csv"
     before = rows_file.read_text().splitlines()
-    assert len(before) == 3 + 1 + 3  # the header lines, the columns, three rows
+    assert len(before) == 4 + 1 + 3  # the header lines, the columns, three rows
+    assert before[3] == "# plant = 6dof" and data["plant"] == "6dof"
     for name in (
         "small-guided-light-wind-landings.geojson",
         "small-guided-light-wind-montecarlo.png",
@@ -168,3 +171,13 @@ def test_ramair_montecarlo_writes_resumes_and_refuses(tmp_path):
     other = run_cli("montecarlo", str(MISSION), "-n", "3", "--seed", "6", "--out", str(out))
     assert other.exit_code == 2
     assert "another study" in other.output and "Traceback" not in other.output
+    # another plant: its own files beside the mission's model's, which stay as they were
+    reduced = run_cli(*args[:-1], "--plant", "reduced", "--json")
+    assert reduced.exit_code == 0, reduced.output
+    assert json.loads(reduced.stdout)["plant"] == "reduced"
+    own = (out / "small-guided-light-wind-reduced-montecarlo.csv").read_text().splitlines()
+    assert own[3] == "# plant = reduced" and len(own) == 4 + 1 + 3
+    assert (out / "small-guided-light-wind-reduced-montecarlo.png").stat().st_size > 0
+    assert rows_file.read_text().splitlines() == after
+    bad = run_cli(*args[:-1], "--plant", "rigid")
+    assert bad.exit_code == 2 and "--plant" in bad.output and "Traceback" not in bad.output

@@ -75,7 +75,9 @@ def test_a_worker_killed_mid_study_costs_no_sample(study, client, tmp_path, monk
     rows = mc.run(study, 6, path, progress=progress, client=client)
     assert killed
     assert rows == expected
-    indices = [int(line.split(",")[0]) for line in path.read_text().splitlines()[4:]]
+    indices = [
+        int(line.split(",")[0]) for line in path.read_text().splitlines()[len(study.header()) + 1 :]
+    ]
     assert sorted(indices) == list(range(6))  # none lost, none twice
 
 

@@ -156,6 +156,15 @@ def montecarlo_cmd(
     ],
     n: Annotated[int, typer.Option("-n", help="Drops to fly (samples 0 … n − 1).")] = 100,
     seed: Annotated[int, typer.Option(help="The study's root seed.")] = 0,
+    plant: Annotated[
+        str | None,
+        typer.Option(
+            help="What the drops are flown in: 6dof, 9dof (canopy and payload jointed) or "
+            "reduced (a kinematic glider from the 6-DOF's own trim and turns, some 20× "
+            "faster; no flare). Default: the mission's model.",
+            metavar="6dof|9dof|reduced",
+        ),
+    ] = None,
     out_dir: Annotated[
         Path,
         typer.Option(
@@ -176,7 +185,8 @@ def montecarlo_cmd(
 ) -> None:
     """Monte Carlo dispersion of a mission's guided drop: n drops, each with its own draw
     of the release point, forecast error, turbulence, mass, rigging and aerodynamic factors
-    ([dispersion], docs/montecarlo.md), flown in compiled batches on the local cores. The
+    ([dispersion], docs/montecarlo.md), flown in compiled batches — the mission's dynamics
+    or --plant's — on the local cores or a Dask cluster. The
     rows stream to NAME-montecarlo.csv as each batch lands; run again with the same seed to
     resume, or a larger -n to extend. CEP50 and CEP90 are about the target."""
     from ramair.errors import InputError
@@ -189,9 +199,13 @@ def montecarlo_cmd(
         raise InputError("-n", n, "must be a whole number from 1 to 10,000,000")
     if not 0 <= seed < 2**63:
         raise InputError("--seed", seed, "must be a whole number from 0 to 2^63 − 1")
+    if plant is not None and plant not in mc.PLANTS:
+        raise InputError("--plant", plant, f"must be one of {', '.join(mc.PLANTS)}")
     mission = load_mission(mission_file)
     warn(mission.system.warnings())
-    stem = Path(mission_file).stem
+    plant = plant or mission.model
+    # a plant other than the mission's own model keeps its own files beside the model's
+    stem = Path(mission_file).stem + ("" if plant == mission.model else f"-{plant}")
     rows_path = out_dir / f"{stem}-montecarlo.csv"
     paths = {
         "geojson": out_dir / f"{stem}-landings.geojson",
@@ -201,7 +215,7 @@ def montecarlo_cmd(
     for path in (rows_path, *paths.values()):
         if path.exists() and (not path.is_file() or any(path.samefile(f) for f in inputs)):
             raise InputError("--out", str(out_dir), f"{path.name} there is not a file to replace")
-    study = mc.Study.of(mission, seed)
+    study = mc.Study.of(mission, seed, plant)
     mc.read_rows(rows_path, study)  # refuse another study's file before flying
     client = _cluster(scheduler) if scheduler else None
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -216,14 +230,14 @@ def montecarlo_cmd(
         plots().save_figure(
             plots().montecarlo_figure(rows, accuracy, title("", mission.name)), tmp["png"]
         )
-    data = finite({"mission": mission.name, "seed": seed, **accuracy.to_dict()})
+    data = finite({"mission": mission.name, "seed": seed, "plant": plant, **accuracy.to_dict()})
     data = {**data, "rows": str(rows_path), **{k: str(v) for k, v in paths.items()}}
     if json_out:
         print_json(data)
         return
     show(
         quantity_table(
-            title(mission.name, f"Monte Carlo, {n} drops, seed {seed}"),
+            title(mission.name, f"Monte Carlo, {n} drops ({plant}), seed {seed}"),
             data,
             mc.Accuracy.QUANTITIES,
         ),

@@ -195,6 +195,17 @@ def turn_gain(system, altitude: float, deflection: float = math.radians(15.0)) -
     return deflection / abs(turn.turn_rate)
 
 
+def glide_air(model, altitude: float) -> float:
+    """√(ρ_ISA/ρ) at `altitude` (m MSL) in the model's environment: the factor from the
+    speeds of §6's trim (ISA) to the speeds in the drop's own air."""
+    from ramair.atmosphere import density
+
+    env = getattr(model, "environment", None)
+    if env is None:
+        return 1.0
+    return float(np.sqrt(density(altitude) / env.density(np.array([altitude]))[0]))
+
+
 def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=None) -> np.ndarray:
     """The GUIDANCE_PARAMS vector of `settings` for `model` over ground at `ground` (m
     MSL): the final leg's timing from the trimmed glide near the ground, the controller's
@@ -208,24 +219,29 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
     system = model.system
     low = ground + 200.0
     # the trimmed glides at brakes from 0 to the glide control's largest: the first is the
-    # unbraked glide the final's timing, the S-turns and the sink are taken from
+    # unbraked glide the final's timing, the S-turns and the sink are taken from. §6's trim
+    # is in ISA air; the speeds are put into the drop's own air (V ∝ 1/√ρ at one α) — a hot
+    # day's thinner air flies the final some 2 % faster
     glide_brake = settings.glide_brake * system.brakes.max
+    air = glide_air(model, low)
     glides = [
         trim(system, float(b), low, aero=model.aero)
         for b in np.linspace(0.0, glide_brake, GLIDE_POINTS)
     ]
-    t = glides[0]
+    u0, w0 = glides[0].u * air, glides[0].w * air
     brake = settings.flare_brake if settings.flare_brake is not None else system.brakes.max
     gp = GUIDANCE_PARAMS.zeros()
     gp[GP.LAW] = LAWS.index(settings.law)
-    gain = turn_gain(system, low)
+    # the flown turns (ISA air too): at one deflection the radius holds, the rate goes as V
+    gain = turn_gain(system, low) / air
     # the tightest turn: the rate flown at the largest asymmetric deflection (the response
     # saturates: not the small deflection's gain times it), within the limits asked
-    tightest = abs(flown_turn(system, min(settings.max_asym, system.brakes.max), low).turn_rate)
-    rate = min(settings.max_rate, tightest, settings.spiral_accel / t.u)
-    radius = t.u / rate
+    largest = min(settings.max_asym, system.brakes.max)
+    tightest = abs(flown_turn(system, largest, low).turn_rate) * air
+    rate = min(settings.max_rate, tightest, settings.spiral_accel / u0)
+    radius = u0 / rate
     half_width = settings.half_width if settings.half_width is not None else 2.0 * radius
-    final_leg = settings.final_leg if settings.final_leg is not None else FINAL_TIME * t.u
+    final_leg = settings.final_leg if settings.final_leg is not None else FINAL_TIME * u0
     gp[GP.FINAL_LEG], gp[GP.HALF_WIDTH] = final_leg, half_width
     gp[GP.TURN_RATE] = rate
     gp[GP.DEAD_BAND], gp[GP.COURSE_GAIN] = settings.dead_band, settings.course_gain
@@ -240,15 +256,15 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
         if settings.flare_height is not None
         else flare_height(model, brake, settings.brake_rate, low)
     )
-    gp[GP.SINK], gp[GP.AIRSPEED] = t.w, t.u
+    gp[GP.SINK], gp[GP.AIRSPEED] = w0, u0
     # the final's glide control: the trimmed glide at brakes from 0 to half of full
     gp[GP.GLIDE_BRAKE] = glide_brake
     for k, braked in enumerate(glides):
-        gp[GP.GLIDE_U + k], gp[GP.GLIDE_W + k] = braked.u, braked.w
+        gp[GP.GLIDE_U + k], gp[GP.GLIDE_W + k] = braked.u * air, braked.w * air
     gp[GP.TURN_MARGIN], gp[GP.CALM_WIND] = settings.turn_margin, settings.calm_wind
     gp[GP.GROUND] = ground
     if forecast is not None:
-        layer = final_leg * t.w / t.u  # the height the final leg takes, unbraked
+        layer = final_leg * w0 / u0  # the height the final leg takes, unbraked
         low = np.asarray(forecast.at(ground + np.linspace(0.0, layer, 41)), dtype=float)
         gp[GP.FINAL_WIND_N], gp[GP.FINAL_WIND_E] = np.mean(low[:, 0]), np.mean(low[:, 1])
         gp[GP.FINAL_WIND_KNOWN] = 1.0

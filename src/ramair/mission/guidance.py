@@ -181,8 +181,16 @@ def ground_velocity(x):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def start_guidance(x, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
-    """The guidance state of a drop starting at state x in a wind (m/s) at its height: the
-    final leg into the wind, or, in calm air, along the line from the start to the target."""
+    """The guidance state of a drop starting at dynamics state x in a wind (m/s) at its
+    height (`start_guidance_at` its position)."""
+    start_guidance_at(x[S6.X], x[S6.Y], wind_n, wind_e, gp, gs)
+
+
+@njit(cache=True)
+def start_guidance_at(n, e, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
+    """The guidance state of a drop starting at (n, e) (m from the target) in a wind (m/s)
+    at its height: the final leg into the wind, or, in calm air, along the line from the
+    start to the target — for any plant."""
     for i in range(gs.size):
         gs[i] = 0.0
     gs[GS.PHASE] = UNGUIDED if int(gp[GP.LAW]) == LAW_NONE else HOMING
@@ -190,7 +198,7 @@ def start_guidance(x, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
     gs[GS.INTEGRAL] = 0.0
     gs[GS.BRAKE_L] = 0.0
     gs[GS.BRAKE_R] = 0.0
-    set_final_direction(x[S6.X], x[S6.Y], wind_n, wind_e, gp, gs, False)
+    set_final_direction(n, e, wind_n, wind_e, gp, gs, False)
 
 
 @njit(cache=True)
@@ -380,18 +388,25 @@ def navigate(x, t, gp, gs, nav):  # pragma: no cover - compiled
     noise is the drop's own: its stream's seed is gp[GP.SEED] (`fly` gives each drop its
     own)."""
     vn, ve, vd = ground_velocity(x)
-    nav[6] = heading_rate(x)
+    navigate_by(x[S6.X], x[S6.Y], -x[S6.Z], vn, ve, vd, heading_rate(x), t, gp, gs, nav)
+
+
+@njit(cache=True, inline="always")
+def navigate_by(n, e, h, vn, ve, vd, rate, t, gp, gs, nav):  # pragma: no cover - compiled
+    """`navigate` for any plant: its true position (m north and east of the target,
+    altitude m MSL), ground velocity (m/s, NED) and heading rate (rad/s) at time t (s)."""
+    nav[6] = rate
     if int(gp[GP.NAVIGATION]) == NAV_TRUE:
-        nav[0], nav[1], nav[2] = x[S6.X], x[S6.Y], -x[S6.Z]
+        nav[0], nav[1], nav[2] = n, e, h
         nav[3], nav[4], nav[5] = vn, ve, vd
         return
     if gs[GS.FIXES] == 0.0 or t - gs[GS.FIX_T] >= gp[GP.GPS_PERIOD] - 1e-9:
         seed = gp[GP.SEED]
         k = 6.0 * gs[GS.FIXES]
         sp, sv = gp[GP.SIGMA_POSITION], gp[GP.SIGMA_VELOCITY]
-        gs[GS.FIX_N] = x[S6.X] + sp * normal(seed, k)
-        gs[GS.FIX_E] = x[S6.Y] + sp * normal(seed, k + 1)
-        gs[GS.FIX_H] = -x[S6.Z] + sp * normal(seed, k + 2)
+        gs[GS.FIX_N] = n + sp * normal(seed, k)
+        gs[GS.FIX_E] = e + sp * normal(seed, k + 1)
+        gs[GS.FIX_H] = h + sp * normal(seed, k + 2)
         gs[GS.FIX_VN] = vn + sv * normal(seed, k + 3)
         gs[GS.FIX_VE] = ve + sv * normal(seed, k + 4)
         gs[GS.FIX_VD] = vd + sv * normal(seed, k + 5)

@@ -46,23 +46,43 @@ OUTCOME_COLUMNS = (
 )
 
 
+#: The plants a study flies: the rigid 6-DOF, the two-body 9-DOF, the kinematic glider.
+PLANTS = ("6dof", "9dof", "reduced")
+
+
 @dataclass(frozen=True, eq=False)
 class Study:
     """What every sample of a mission's study shares: the mission, its release (`Release`),
-    the dispersions and the root seed."""
+    the dispersions, the root seed, the plant the drops are flown in (PLANTS) and, for the
+    reduced one, what it knows of the system (`ReducedPlant`)."""
 
     mission: object
     release: object = field(repr=False)
     dispersion: object
     seed: int
+    plant: str = "6dof"
+    reduced: object = field(default=None, repr=False)
 
     @classmethod
-    def of(cls, mission, seed: int = 0) -> Study:
+    def of(cls, mission, seed: int = 0, plant: str | None = None) -> Study:
+        """The study of `mission` seeded `seed`, flown in `plant` (default the mission's
+        own `model`; "reduced" is built from the 6-DOF)."""
+        from dataclasses import replace
+
         from ramair.mission.flight import released
+        from ramair.mission.reduced import ReducedPlant
 
         if isinstance(seed, bool) or int(seed) != seed or not 0 <= seed < 2**63:
             raise InputError("--seed", seed, "must be a whole number from 0 to 2^63 − 1")
-        return cls(mission, released(mission), mission.dispersion, int(seed))
+        plant = mission.model if plant is None else plant
+        if plant not in PLANTS:
+            raise InputError("--plant", plant, f"must be one of {', '.join(PLANTS)}")
+        dynamics = "6dof" if plant == "reduced" else plant
+        release = released(replace(mission, model=dynamics))
+        reduced = None
+        if plant == "reduced":
+            reduced = ReducedPlant.of(release.model, release.gp, release.top)
+        return cls(mission, release, mission.dispersion, int(seed), plant, reduced)
 
     @property
     def columns(self) -> tuple[str, ...]:
@@ -78,6 +98,7 @@ class Study:
             f"# ramair {__version__} montecarlo",
             f"# mission_hash = {self.mission.inputs_hash}",
             f"# root_seed = {self.seed}",
+            f"# plant = {self.plant}",
         ]
 
     def fly(self, indices) -> list[dict]:
@@ -92,36 +113,47 @@ class Study:
         draws = [draw(d, self.seed, k) for k in indices]
         if not draws:
             return []
-        base = r.model
-        m0, mu0 = base.system.payload.mass, base.system.rigging.angle
-        models = [
-            base.varied(payload_mass=m0 * s.mass_factor, rigging=mu0 + s.rigging_change)
-            .with_aero_factors(s.lift_factor, s.drag_factor)
-            for s in draws
-        ]  # fmt: skip
-        x0 = np.repeat(r.state[None], len(draws), axis=0)
-        x0[:, S6.X] += [s.release_north for s in draws]
-        x0[:, S6.Y] += [s.release_east for s in draws]
         error = ForecastError(d.wind_sigma, d.wind_correlation)
         env = self.mission.environment
         winds = error.perturbed(
             env.wind, env.ground - 10.0, r.top + 10.0, [s.wind_generator for s in draws]
         )
+        release_n = np.array([s.release_north for s in draws])
+        release_e = np.array([s.release_east for s in draws])
         gps = np.repeat(r.gp[None], len(draws), axis=0)
-        turbulence = None if d.turbulence == "none" else Dryden(d.turbulence)
-        flight = fly(
-            models,
-            x0,
-            gps,
-            wind=winds,
-            duration=r.duration,
-            dt=r.dt,
-            period=self.mission.guidance.control_period,
-            touchdown_only=True,
-            turbulence=turbulence,
-            turbulence_seed=[float(s.turbulence_seed) for s in draws],
-            navigation_seed=[float(s.navigation_seed) for s in draws],
-        )
+        noise = {
+            "wind": winds,
+            "duration": r.duration,
+            "period": self.mission.guidance.control_period,
+            "turbulence": None if d.turbulence == "none" else Dryden(d.turbulence),
+            "turbulence_seed": [float(s.turbulence_seed) for s in draws],
+            "navigation_seed": [float(s.navigation_seed) for s in draws],
+        }
+        if self.plant == "reduced":
+            from ramair.mission.reduced import fly_reduced, start_of
+
+            x0 = np.repeat(start_of(r.state)[None], len(draws), axis=0)
+            x0[:, 0] += release_n
+            x0[:, 1] += release_e
+            rp = self.reduced.params(
+                mass=[s.mass_factor - 1.0 for s in draws],
+                rigging=[s.rigging_change for s in draws],
+                lift=[s.lift_factor - 1.0 for s in draws],
+                drag=[s.drag_factor - 1.0 for s in draws],
+            )
+            flight = fly_reduced(self.reduced, x0, gps, rp, **noise)
+        else:
+            base = r.model
+            m0, mu0 = base.system.payload.mass, base.system.rigging.angle
+            models = [
+                base.varied(payload_mass=m0 * s.mass_factor, rigging=mu0 + s.rigging_change)
+                .with_aero_factors(s.lift_factor, s.drag_factor)
+                for s in draws
+            ]  # fmt: skip
+            x0 = np.repeat(r.state[None], len(draws), axis=0)
+            x0[:, S6.X] += release_n
+            x0[:, S6.Y] += release_e
+            flight = fly(models, x0, gps, dt=r.dt, touchdown_only=True, **noise)
         rows = []
         for k, s in enumerate(draws):
             row = s.row()
