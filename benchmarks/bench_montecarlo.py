@@ -1,4 +1,5 @@
-"""Throughput of a Monte Carlo study. Run: python benchmarks/bench_montecarlo.py [N] [--dask]
+"""Throughput of a Monte Carlo study.
+Run: python benchmarks/bench_montecarlo.py [N] [--dask] [--reduced]
 
 The standard system from 25,000 ft over the shipped sounding (examples/missions/
 standard-25000ft.toml), N drops with the default [dispersion] — release point, forecast
@@ -7,10 +8,13 @@ error, light Dryden turbulence, mass, rigging, aerodynamic factors — flown by
 study's setup (the release plan, the model and its guidance) and the per-drop models
 (`varied`, on the nominal model's canopy tables). With --dask, the same study on a Dask
 LocalCluster of one worker process and then of two (a numba thread each): the speed-up.
+With --reduced, the same N drops in the 6-DOF and in the reduced-order plant: their CEP50s
+and the plant's speed-up.
 """
 
 from __future__ import annotations
 
+import math
 import sys
 import tempfile
 import time
@@ -45,6 +49,30 @@ def main(n: int = 1000) -> None:
     )
 
 
+def plants(n: int) -> None:
+    """The same study flown in the 6-DOF and in the reduced-order plant."""
+    mission = load_mission(MISSION)
+    times, accuracy = {}, {}
+    for plant in ("6dof", "reduced"):
+        t0 = time.perf_counter()
+        study = mc.Study.of(mission, seed=1, plant=plant)
+        setup = time.perf_counter() - t0
+        study.fly([0, 1])  # compile or load
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            rows = mc.run(study, n, Path(tmp) / "rows.csv")
+            times[plant] = time.perf_counter() - t0
+        accuracy[plant] = a = mc.Accuracy.of(rows)
+        print(
+            f"{plant}: setup {setup:.1f} s; {n} drops in {times[plant]:.2f} s "
+            f"({times[plant] / n * 1e3:.2f} ms a drop); CEP50 {a.cep50:.1f} m "
+            f"({a.cep50_interval[0]:.1f}–{a.cep50_interval[1]:.1f}), mean point of impact "
+            f"{math.hypot(a.mpi_north, a.mpi_east):.0f} m off, within 100 m {a.within_100m:.0%}"
+        )
+    ratio = accuracy["reduced"].cep50 / accuracy["6dof"].cep50 - 1.0
+    print(f"reduced: {times['6dof'] / times['reduced']:.1f}x as fast; CEP50 {ratio:+.0%}")
+
+
 def on_clusters(n: int) -> None:
     """The study on LocalClusters of one and two worker processes."""
     from dask.distributed import Client, LocalCluster
@@ -71,5 +99,7 @@ if __name__ == "__main__":
     count = int(sys.argv[1]) if len(sys.argv) > 1 and sys.argv[1].isdigit() else 1000
     if "--dask" in sys.argv:
         on_clusters(count)
+    elif "--reduced" in sys.argv:
+        plants(count)
     else:
         main(count)

@@ -43,8 +43,12 @@ SPIRAL_MARGIN = 0.85
 #: The final joins its line into the wind aiming this fraction of the target's distance
 #: ahead along it (at least 30 m): the landing on the line, heading into the wind.
 LOOK_AHEAD = 0.5
-#: The final's glide control lets the brakes go at this many flare heights.
-RELEASE = 3.0
+#: The final's glide control plans its glide down to this many flare heights, and holds
+#: its brakes to the flare: let go earlier (three flare heights, as it was), the canopy
+#: dives to its unbraked speed in the last seconds (8.8 m deeper than its new glide, the
+#: standard system from half brakes) and flares from the dive — 1,000 standard drops landed
+#: CEP50 45.7 m so, 41.9 m with the brakes held.
+RELEASE = 1.0
 #: The final's glide control brakes only within this course error (rad): braked, a turn
 #: is slower and steeper, and a turn toward the target is no place to spend height.
 ON_COURSE = np.radians(20.0)
@@ -291,6 +295,11 @@ def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compil
             cross = -n * fe + e * fn  # right of the line, m
             look = max(LOOK_AHEAD * ahead, 30.0)
             target_course = np.arctan2(fe, fn) - np.arctan2(cross, look)
+        elif windy or phase == FLARE:
+            # past the target into the wind, or flaring: straight on along the final's line.
+            # Turning back to a target overflown lands downwind, and a turn in the flare
+            # lands on one wing
+            target_course = np.arctan2(fe, fn)
         steepest = _glide_height(gp, GLIDE_POINTS - 1, along_wind, to_target)
         # a weave only once the turn toward the target is done: a reversal asked in the
         # middle of that turn sends a slow-turning canopy round a loop
@@ -312,8 +321,7 @@ def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compil
     if phase == FLARE:
         sym = gp[GP.FLARE_BRAKE]
     elif phase == FINAL and abs(error) < ON_COURSE:  # the glide's slope only once aimed
-        # the brakes let go RELEASE flare heights up, so that the flare pulls from the
-        # unbraked glide's speed; the glide below that is the unbraked one's
+        # the glide planned to RELEASE flare heights, the unbraked glide's below that
         release = RELEASE * gp[GP.FLARE_HEIGHT]
         if height > release:
             last = release * max(gp[GP.GLIDE_U] - along_wind, 0.5) / gp[GP.GLIDE_W]
