@@ -53,7 +53,8 @@ def plants(n: int) -> None:
     """The same study flown in the 6-DOF and in the reduced-order plant."""
     mission = load_mission(MISSION)
     times, accuracy = {}, {}
-    for plant in ("6dof", "reduced"):
+    for plant in ("reduced", "6dof"):  # the reduced first: flown after 1,000 6-DOF drops in
+        # the same process it has run up to 9× slower (not understood yet)
         t0 = time.perf_counter()
         study = mc.Study.of(mission, seed=1, plant=plant)
         setup = time.perf_counter() - t0

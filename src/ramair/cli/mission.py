@@ -228,7 +228,8 @@ def montecarlo_cmd(
     with atomic_paths(paths) as tmp:
         write_atomic(tmp["geojson"], mc.landings_geojson(study, rows))
         plots().save_figure(
-            plots().montecarlo_figure(rows, accuracy, title("", mission.name)), tmp["png"]
+            plots().montecarlo_figure(rows, accuracy, title("", f"{mission.name} ({plant})")),
+            tmp["png"],
         )
     data = finite({"mission": mission.name, "seed": seed, "plant": plant, **accuracy.to_dict()})
     data = {**data, "rows": str(rows_path), **{k: str(v) for k, v in paths.items()}}
