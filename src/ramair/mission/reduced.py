@@ -76,8 +76,6 @@ REDUCED_PARAMS = Layout(
         Slot("flare_u", "m/s", "the flare's mean horizontal airspeed, to its softest touchdown"),
         Slot("flare_w", "m/s", "… and its mean rate of descent"),
         Slot("rho_ref", "kg/m³", "density the glide table holds at"),
-        Slot("rho_h0", "m", "first altitude of the density table (m MSL)"),
-        Slot("rho_dh", "m", "its step"),
     ),
 )
 RP = REDUCED_PARAMS.index
@@ -130,23 +128,9 @@ def _bilinear(x, y, xs, ys, table):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _density(rp, rho, h):  # pragma: no cover - compiled
-    """Density (kg/m³) at altitude h (m) from the evenly spaced table."""
-    s = (h - rp[RP.RHO_H0]) / rp[RP.RHO_DH]
-    n = rho.size
-    if s <= 0.0:
-        return rho[0]
-    if s >= n - 1:
-        return rho[n - 1]
-    k = int(s)
-    f = s - k
-    return rho[k] * (1.0 - f) + rho[k + 1] * f
-
-
-@njit(cache=True, inline="always")
 def _fly_reduced_one(
-    j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho, turn_s, turn_d, turn_r,
-    turn_w, turn_u, gp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
+    j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d,
+    turn_r, turn_w, turn_u, gp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
     stopped_at, landing, spiral,
 ):  # fmt: skip  # pragma: no cover - compiled
     """Drop j of a batch (run_reduced's body)."""
@@ -175,7 +159,7 @@ def _fly_reduced_one(
         u, w = _glide(gpj, brake)
         if gsj[GS.PHASE] == FLARE:  # the flare's own glide, from its start to touchdown
             u, w = rpj[RP.FLARE_U], rpj[RP.FLARE_W]
-        k = rpj[RP.SPEED_FACTOR] * np.sqrt(rpj[RP.RHO_REF] / _density(rpj, rho, x[H_]))
+        k = rpj[RP.SPEED_FACTOR] * np.sqrt(rpj[RP.RHO_REF] / _linear(x[H_], rho_h, rho))
         u *= k
         w *= k * rpj[RP.SINK_FACTOR] / rpj[RP.SPEED_FACTOR]
         r = x[R_FAST] + x[R_SLOW]
@@ -238,13 +222,13 @@ def _fly_reduced_one(
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def run_reduced(
-    states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho, turn_s, turn_d, turn_r, turn_w,
-    turn_u, gp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status, stopped_at,
-    landing, spiral,
+    states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d, turn_r,
+    turn_w, turn_u, gp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
+    stopped_at, landing, spiral,
 ):  # fmt: skip  # pragma: no cover
     """Fly every drop of `states` (N × STATE_SIZE) as the kinematic glider, steps of `dt`
     s, the guidance setting its brakes every `substeps` of them; rp (N × REDUCED_PARAMS),
-    rho (density by altitude, RP.RHO_H0 and RP.RHO_DH), turn_r (the steady turn rate, rad/s,
+    rho (kg/m³) at the rising altitudes rho_h (m MSL), turn_r (the steady turn rate, rad/s,
     at symmetric brakes turn_s and asymmetric deflections turn_d, rad, at the reference
     density), turn_w (the turn's sink there over the load factor's) and turn_u (its
     horizontal airspeed over the straight glide's); brakes
@@ -253,9 +237,9 @@ def run_reduced(
     on landing; spiral (N × 2) as run_guided's."""
     for j in prange(states.shape[0]):
         _fly_reduced_one(
-            j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho, turn_s, turn_d,
-            turn_r, turn_w, turn_u, gp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed,
-            status, stopped_at, landing, spiral,
+            j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s,
+            turn_d, turn_r, turn_w, turn_u, gp, gstate, brakes, turb_h, turb_p, turb_scale,
+            turb_seed, status, stopped_at, landing, spiral,
         )  # fmt: skip
 
 
@@ -498,8 +482,6 @@ class ReducedPlant:
         rp[:, RP.TURN_FAST], rp[:, RP.TURN_LAG_FAST], rp[:, RP.TURN_LAG] = self.turn_lags
         rp[:, RP.FLARE_U], rp[:, RP.FLARE_W] = self.flare
         rp[:, RP.RHO_REF] = self.rho_ref
-        rp[:, RP.RHO_H0] = self.rho_altitude[0]
-        rp[:, RP.RHO_DH] = self.rho_altitude[1] - self.rho_altitude[0]
         return rp
 
 
@@ -590,8 +572,8 @@ def fly_reduced(
     landing = np.full((n, LANDING_SIZE), np.nan)
     spiral = np.zeros((n, 2))
     tables = (
-        plant.rho, plant.turn_brake, plant.turn_deflection, plant.turn_rate, plant.turn_sink,
-        plant.turn_speed,
+        plant.rho_altitude, plant.rho, plant.turn_brake, plant.turn_deflection,
+        plant.turn_rate, plant.turn_sink, plant.turn_speed,
     )  # fmt: skip
     run_reduced(
         x, dt, round(duration / dt), int(substeps), _gusts(None, n), wind_h, wind_v, rp,
