@@ -201,7 +201,7 @@ def studies(setup):
 
 
 def test_a_reduced_study_is_a_study(studies):
-    """Every drop lands (the small mission's 500: CEP50 22.1 m in the reduced plant, 27.7 m
+    """Every drop lands (the small mission's 500: CEP50 23.7 m in the reduced plant, 24.1 m
     in the 6-DOF); a sample rerun alone is its row; the file says the plant."""
     _, six_rows, reduced, rows = studies
     assert all(r["status"] == "landed" for r in (*six_rows, *rows))
@@ -217,9 +217,9 @@ STANDARD = MISSION.parent / "standard-25000ft.toml"
 @pytest.mark.xfail(
     strict=True,
     reason="issue 17's goal, missed: on the standard mission (500 drops, seed 1) the reduced "
-    "plant lands closer than the 6-DOF, CEP50 31.0 m against 42.3 m (−27 %). The 6-DOF's "
-    "landings fall some 38 m short along the final (its mean point of impact), the reduced "
-    "plant's 11 m: each part of it matches the 6-DOF alone (the tests above), not the "
+    "plant lands closer than the 6-DOF, CEP50 31.0 m against 39.4 m (−21 %). The 6-DOF's "
+    "landings fall some 24 m short along the final (its mean point of impact), the reduced "
+    "plant's 15 m long: each part of it matches the 6-DOF alone (the tests above), not the "
     "6-DOF's closed loop on the final (docs/montecarlo.md)",
 )
 def test_a_reduced_study_lands_within_20_percent_of_the_6dof():

@@ -37,6 +37,7 @@ from ramair.mission.guidance import (
     LAW_NONE,
     NAV_GPS,
     NAV_TRUE,
+    NEAR,
     PHASE_NAMES,
     ground_velocity,
     guidance_wind,
@@ -268,6 +269,9 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
         low = np.asarray(forecast.at(ground + np.linspace(0.0, layer, 41)), dtype=float)
         gp[GP.FINAL_WIND_N], gp[GP.FINAL_WIND_E] = np.mean(low[:, 0]), np.mean(low[:, 1])
         gp[GP.FINAL_WIND_KNOWN] = 1.0
+        gp[GP.FINAL_LAYER] = layer
+        near = np.asarray(forecast.at(ground + np.linspace(layer, NEAR * layer, 41)), float)
+        gp[GP.NEAR_WIND_N], gp[GP.NEAR_WIND_E] = np.mean(near[:, 0]), np.mean(near[:, 1])
     gp[GP.REACH] = float(model.payload_offset[2])
     gp[GP.NAVIGATION] = NAV_GPS if settings.navigation == "gps" else NAV_TRUE
     gp[GP.SIGMA_POSITION], gp[GP.SIGMA_VELOCITY] = settings.sigma_position, settings.sigma_velocity

@@ -52,6 +52,9 @@ RELEASE = 1.0
 #: The final's glide control brakes only within this course error (rad): braked, a turn
 #: is slower and steeper, and a turn toward the target is no place to spend height.
 ON_COURSE = np.radians(20.0)
+#: Below this many final layers (the height the final leg flies through) the final is
+#: planned by the wind where the canopy is, not the forecast's.
+NEAR = 2.0
 PHASE_NAMES = ("homing", "loiter", "final", "flare", "unguided")
 
 GUIDANCE_PARAMS = Layout(
@@ -92,6 +95,9 @@ GUIDANCE_PARAMS = Layout(
         Slot("final_wind_n", "m/s", "the forecast's wind over the final's heights, north"),
         Slot("final_wind_e", "m/s", "… east"),
         Slot("final_wind_known", "—", "1: plan the final by that wind; 0: by the wind here"),
+        Slot("final_layer", "m", "the height the final leg flies through (unbraked)"),
+        Slot("near_wind_n", "m/s", "the forecast's wind from one to NEAR final layers, north"),
+        Slot("near_wind_e", "m/s", "… east"),
         Slot("ground", "m", "ground elevation, m MSL"),
         Slot("reach", "m", "payload's depth below the canopy's quarter chord, m"),
     ),
@@ -237,8 +243,15 @@ def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compil
     airspeed = np.hypot(vn - wind_n, ve - wind_e)
     if gp[GP.FINAL_WIND_KNOWN] != 0.0 and (phase == HOMING or phase == LOITER):
         # the final is planned by the wind it will fly in, near the ground (the forecast's),
-        # not the wind up here: aloft it can blow from elsewhere, and harder
+        # not the wind up here: aloft it can blow from elsewhere, and harder. Within NEAR
+        # final layers of the ground, the forecast's error there is the error met here (it
+        # is correlated over a kilometre of height): the forecast's final wind corrected by
+        # the wind met less the forecast's at these heights
+        met_n, met_e = wind_n, wind_e
         wind_n, wind_e = gp[GP.FINAL_WIND_N], gp[GP.FINAL_WIND_E]
+        if height <= NEAR * gp[GP.FINAL_LAYER]:
+            wind_n += met_n - gp[GP.NEAR_WIND_N]
+            wind_e += met_e - gp[GP.NEAR_WIND_E]
     if law == LAW_PHASED and (phase == HOMING or phase == LOITER):  # into the wind
         set_final_direction(n, e, wind_n, wind_e, gp, gs, True)
     course = np.arctan2(ve, vn)
