@@ -160,8 +160,8 @@ def montecarlo_cmd(
         str | None,
         typer.Option(
             help="What the drops are flown in: 6dof, 9dof (canopy and payload jointed) or "
-            "reduced (a kinematic glider from the 6-DOF's own trim and turns, some 20× "
-            "faster; no flare). Default: the mission's model.",
+            "reduced (a kinematic glider built from the 6-DOF's own glides, turns and flare, "
+            "some 25× faster). Default: the mission's model.",
             metavar="6dof|9dof|reduced",
         ),
     ] = None,
