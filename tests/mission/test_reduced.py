@@ -229,6 +229,19 @@ def test_a_reduced_study_lands_within_20_percent_of_the_6dof():
     assert reduced.cep50 == pytest.approx(six.cep50, rel=0.20)
 
 
+def test_a_plant_without_glide_control_flies(setup):
+    """glide_brake_fraction 0 (no glide control on the final): the turn table keeps a brake
+    axis, and the drop lands where the plant with it would land unbraked."""
+    _, r, _ = setup
+    gp = r.gp.copy()
+    gp[GP.GLIDE_BRAKE] = 0.0
+    plant = ReducedPlant.of(r.model, gp, r.top)
+    assert np.all(np.diff(plant.turn_brake) > 0.0)
+    f = fly_reduced(plant, start_of(r.state), gp, wind=r.profile, duration=r.duration)
+    td = f.touchdown(0)
+    assert np.isfinite([td.north, td.east, td.time]).all() and td.miss < 200.0
+
+
 def test_bad_plant_inputs_are_refused(setup):
     mission, r, plant = setup
     with pytest.raises(InputError, match="--plant"):

@@ -426,7 +426,10 @@ class ReducedPlant:
         low = ground + 200.0  # where guidance_params trims the glide table
         largest = min(float(gp[GP.MAX_ASYM]), system.brakes.max)
         deflections = largest * np.array(TURN_FRACTIONS)
-        braking = float(gp[GP.GLIDE_BRAKE]) * np.array(TURN_BRAKES)
+        # the symmetric brakes flown outside the flare are the glide control's; without one
+        # (glide_brake_fraction 0) the table still needs an axis, and half brakes give it
+        top_brake = float(gp[GP.GLIDE_BRAKE]) or 0.5 * system.brakes.max
+        braking = top_brake * np.array(TURN_BRAKES)
         rates, sinks, speeds = braked_turns(model, braking, deflections, low)
         heights = np.linspace(ground - 50.0, top + 500.0, 200)
         base = trim(system, 0.0, low, aero=model.aero)
