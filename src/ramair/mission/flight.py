@@ -266,12 +266,15 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
     gp[GP.GROUND] = ground
     if forecast is not None:
         layer = final_leg * w0 / u0  # the height the final leg takes, unbraked
-        low = np.asarray(forecast.at(ground + np.linspace(0.0, layer, 41)), dtype=float)
-        gp[GP.FINAL_WIND_N], gp[GP.FINAL_WIND_E] = np.mean(low[:, 0]), np.mean(low[:, 1])
+
+        def mean_wind(bottom, top):  # the forecast's horizontal wind over heights, m/s
+            v = np.asarray(forecast.at(ground + np.linspace(bottom, top, 41)), dtype=float)
+            return np.mean(v[:, 0]), np.mean(v[:, 1])
+
+        gp[GP.FINAL_WIND_N], gp[GP.FINAL_WIND_E] = mean_wind(0.0, layer)
         gp[GP.FINAL_WIND_KNOWN] = 1.0
         gp[GP.FINAL_LAYER] = layer
-        near = np.asarray(forecast.at(ground + np.linspace(layer, NEAR * layer, 41)), float)
-        gp[GP.NEAR_WIND_N], gp[GP.NEAR_WIND_E] = np.mean(near[:, 0]), np.mean(near[:, 1])
+        gp[GP.NEAR_WIND_N], gp[GP.NEAR_WIND_E] = mean_wind(layer, NEAR * layer)
     gp[GP.REACH] = float(model.payload_offset[2])
     gp[GP.NAVIGATION] = NAV_GPS if settings.navigation == "gps" else NAV_TRUE
     gp[GP.SIGMA_POSITION], gp[GP.SIGMA_VELOCITY] = settings.sigma_position, settings.sigma_velocity

@@ -52,8 +52,8 @@ RELEASE = 1.0
 #: The final's glide control brakes only within this course error (rad): braked, a turn
 #: is slower and steeper, and a turn toward the target is no place to spend height.
 ON_COURSE = np.radians(20.0)
-#: Below this many final layers (the height the final leg flies through) the final is
-#: planned by the wind where the canopy is, not the forecast's.
+#: Below this many final layers (the height the final leg flies through) the forecast's
+#: low-level wind the final is planned by is corrected by the error met there.
 NEAR = 2.0
 PHASE_NAMES = ("homing", "loiter", "final", "flare", "unguided")
 

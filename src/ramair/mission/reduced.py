@@ -392,9 +392,10 @@ RESPONSE_POINTS = 11
 
 @dataclass(frozen=True, eq=False)
 class ReducedPlant:
-    """What the kinematic glider knows of a system: its turn table (asymmetric deflection,
-    rad → steady turn rate, rad/s, at `airspeed`; → the turn's sink over the load
-    factor's, the asymmetric brake's drag), its turn's step response as two lags
+    """What the kinematic glider knows of a system: its turn tables at symmetric brakes
+    turn_brake × asymmetric deflections turn_deflection (rad; `braked_turns`) — the steady
+    turn rate (rad/s, at the density rho_ref), the turn's sink over the load factor's and
+    its horizontal airspeed over the straight glide's — its turn's step response as two lags
     (`turn_response`), its flare's mean glide (`flare_glide`), the density table
     (m MSL → kg/m³) and the density its glide table holds at, and the response of its
     trimmed glide to the payload mass (a fraction), the rigging angle (rad), and the lift
@@ -407,7 +408,6 @@ class ReducedPlant:
     turn_rate: np.ndarray = field(repr=False)
     turn_sink: np.ndarray = field(repr=False)
     turn_speed: np.ndarray = field(repr=False)
-    airspeed: float
     turn_lags: tuple[float, float, float]  # (fast fraction, τ_fast s, τ_slow s)
     flare: tuple[float, float]  # the flare's mean horizontal airspeed and sink (m/s)
     rho_altitude: np.ndarray = field(repr=False)
@@ -460,7 +460,6 @@ class ReducedPlant:
             np.concatenate([np.zeros((braking.size, 1)), rates], axis=1),
             np.concatenate([np.ones((braking.size, 1)), sinks], axis=1),
             np.concatenate([np.ones((braking.size, 1)), speeds], axis=1),
-            float(gp[GP.GLIDE_U]),
             turn_response(model, altitude=low + 500.0),
             flare_glide(model, gp, low),
             heights,
