@@ -286,7 +286,9 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
 @dataclass(frozen=True)
 class Touchdown:
     """Where and how a drop landed: the payload's north-east offset from the target (m),
-    its speeds over the ground (m/s; w down), its heading (rad) and the time (s)."""
+    its speeds over the ground (m/s; w down), the canopy's heading ψ (rad: where it points,
+    which a landing into the wind is judged by), the time (s) and the payload's course over
+    the ground (rad: in a crosswind it is off the heading by the drift angle)."""
 
     north: float
     east: float
@@ -294,6 +296,7 @@ class Touchdown:
     u: float
     heading: float
     time: float
+    course: float
 
     @property
     def miss(self) -> float:
@@ -326,7 +329,8 @@ class GuidedFlight:
         quantity("miss_m", "miss distance", "m", 1),
         quantity("touchdown.w", "touchdown: rate of descent w", "m/s", 2),
         quantity("touchdown.u", "touchdown: ground speed u", "m/s", 2),
-        quantity("touchdown.heading_deg", "touchdown: heading", "deg", 1),
+        quantity("touchdown.heading_deg", "touchdown: heading ψ", "deg", 1),
+        quantity("touchdown.course_deg", "touchdown: course over the ground", "deg", 1),
         quantity("touchdown.time_s", "touchdown: time from release", "s", 1),
     )
 
@@ -354,8 +358,9 @@ class GuidedFlight:
             float(pos[1]),
             float(vel[2]),
             float(np.hypot(vel[0], vel[1])),
-            float(np.arctan2(vel[1], vel[0])),
+            float(x[0, S6.PSI]),
             float(self.stopped_at[k]),
+            float(np.arctan2(vel[1], vel[0])),
         )
 
     def phase_names(self, k: int = 0) -> list[str]:
@@ -580,6 +585,7 @@ class MissionFlight:
                 "w": td.w,
                 "u": td.u,
                 "heading_deg": math.degrees(td.heading) % 360.0,
+                "course_deg": math.degrees(td.course) % 360.0,
                 "time_s": td.time,
             },
             "release": self.plan.release.to_dict(),

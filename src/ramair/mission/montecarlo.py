@@ -40,6 +40,7 @@ OUTCOME_COLUMNS = (
     "touchdown_air_u",
     "heading_deg",
     "heading_to_wind_deg",
+    "course_deg",
     "surface_wind_m_s",
     "time_s",
     "spiral_longest_s",
@@ -171,7 +172,7 @@ def _outcome(flight, k: int, wind, ground: float) -> dict:
         return {"status": STATUS_TEXT[status]} | {c: math.nan for c in OUTCOME_COLUMNS[1:]}
     td = flight.touchdown(k)
     surface = wind.at(np.array([ground]))[0]
-    v_air = np.array([td.u * math.cos(td.heading), td.u * math.sin(td.heading)]) - surface[:2]
+    v_air = np.array([td.u * math.cos(td.course), td.u * math.sin(td.course)]) - surface[:2]
     speed = float(math.hypot(surface[0], surface[1]))
     into = math.atan2(-surface[1], -surface[0])  # toward where the air comes from
     relative = (td.heading - into + math.pi) % (2 * math.pi) - math.pi
@@ -185,6 +186,7 @@ def _outcome(flight, k: int, wind, ground: float) -> dict:
         "touchdown_air_u": float(np.hypot(*v_air)),
         "heading_deg": math.degrees(td.heading) % 360.0,
         "heading_to_wind_deg": math.degrees(relative),
+        "course_deg": math.degrees(td.course) % 360.0,
         "surface_wind_m_s": speed,
         "time_s": td.time,
         "spiral_longest_s": float(flight.spiral_longest[k]),

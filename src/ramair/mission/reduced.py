@@ -83,8 +83,9 @@ RP = REDUCED_PARAMS.index
 #: the fast and the slow parts of its turn rate r (rad/s).
 N_, E_, H_, PSI_, R_FAST, R_SLOW = 0, 1, 2, 3, 4, 5
 STATE_SIZE = 6
-#: landing's columns: north, east (m), rate of descent, ground speed (m/s), course (rad).
-LANDING_SIZE = 5
+#: landing's columns: north, east (m), rate of descent, ground speed (m/s), course and
+#: heading ψ (rad).
+LANDING_SIZE = 6
 
 
 @njit(cache=True, inline="always")
@@ -215,6 +216,7 @@ def _fly_reduced_one(
             landing[j, 2] = vd
             landing[j, 3] = np.hypot(vn, ve)
             landing[j, 4] = np.arctan2(ve, vn)
+            landing[j, 5] = x[PSI_]
             break
     for i in range(x.size):
         states[j, i] = x[i]
@@ -507,8 +509,8 @@ class ReducedFlight:
 
         if int(self.status[k]) != GROUND:
             raise AnalysisError("the reduced-order drop did not reach the ground in its time")
-        n, e, w, u, course = (float(v) for v in self.landing[k])
-        return Touchdown(n, e, w, u, course, float(self.stopped_at[k]))
+        n, e, w, u, course, heading = (float(v) for v in self.landing[k])
+        return Touchdown(n, e, w, u, heading, float(self.stopped_at[k]), course)
 
 
 def fly_reduced(
