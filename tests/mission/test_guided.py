@@ -116,6 +116,29 @@ def test_a_guided_drop_lands_on_the_target(small, wind):
     assert f.spiral_longest[0] <= f.spiral_total[0] <= 10.0
 
 
+def test_the_touchdown_heading_is_the_canopys_and_the_course_the_payloads(small):
+    """A hands-off drop heading south across a 4 m/s wind to the west: `heading` is the
+    canopy's ψ at touchdown, `course` the payload's track over the ground, some 16° apart
+    — the drift triangle: the ground velocity is the air velocity along ψ plus the wind (to
+    1°: the sideslip and the payload's swing)."""
+    from ramair.mission.guidance import LAW_NONE
+
+    model, gp = small
+    gp = gp.copy()
+    gp[GP.LAW] = LAW_NONE
+    wind = _wind(4.0, 270.0)
+    f = fly(model, _start(model), gp, wind=wind, duration=1200.0, touchdown_only=True)
+    td = f.touchdown()
+    x = f.landing[0]
+    assert td.heading == x[S6.PSI]
+    drift = (td.course - td.heading + math.pi) % (2 * math.pi) - math.pi
+    assert abs(drift) > math.radians(10)
+    w = wind.at(np.array([-x[S6.Z]]))[0]
+    air = td.u * np.array([math.cos(td.course), math.sin(td.course)]) - w[:2]
+    along_psi = math.atan2(air[1], air[0])
+    assert abs((along_psi - td.heading + math.pi) % (2 * math.pi) - math.pi) < math.radians(1)
+
+
 def _with_gps(gp, sigma_position=3.0, sigma_velocity=0.1, seed=7):
     gp = gp.copy()
     gp[GP.NAVIGATION], gp[GP.GPS_PERIOD], gp[GP.ESTIMATOR_MEMORY] = NAV_GPS, 0.2, 60.0
