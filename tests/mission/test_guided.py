@@ -101,7 +101,7 @@ def test_a_guided_drop_lands_on_the_target(small, wind):
     f = fly(model, _start(model), gp, wind=profile, duration=1200.0, record_every=5)
     td = f.touchdown()
     assert td.miss < 50.0
-    assert td.w < 0.8 * gp[GP.SINK]  # the flare: measured 1.4 m/s against 3.6
+    assert td.w < 0.8 * gp[GP.SINK]  # the flare: measured 1.8 m/s against 3.6
     if wind:
         into = math.radians(wind[1]) + math.pi  # the air comes from the opposite way
         assert abs((td.heading - into + math.pi) % (2 * math.pi) - math.pi) < math.radians(30)
@@ -252,7 +252,7 @@ def test_the_standard_system_lands_the_shipped_missions(mission, within):
 
 def test_the_standard_system_in_a_light_wind(small):
     """From 35,000 ft and 20 km in a steady 4 m/s wind from the west, over sea-level
-    ground: within 50 m (measured 17 m), the last leg into the wind."""
+    ground: within 50 m (measured 15 m), the last leg into the wind."""
     system = load_system(EXAMPLES / "standard-300m2.toml")
     h0 = 10_668.0
     model = build_model(system, "6dof", h0, environment=Environment(ground=0.0))

@@ -29,6 +29,8 @@ from ramair.dynamics.stepping import (
 from ramair.dynamics.two_body import WORK
 from ramair.errors import AnalysisError, InputError
 from ramair.mission.guidance import (
+    AIR_POINTS,
+    AIR_STEP,
     GLIDE_POINTS,
     GP,
     GS,
@@ -214,6 +216,7 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
     forecast: the wind the drop is planned with (anything with `at(altitude)`): the final
     is aimed and timed by its mean over the heights the final leg flies through (without
     it, by the wind where the canopy is)."""
+    from ramair.atmosphere import density
     from ramair.dynamics.turn import flown_turn
     from ramair.steady.trim import trim
 
@@ -264,6 +267,12 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
         gp[GP.GLIDE_U + k], gp[GP.GLIDE_W + k] = braked.u * air, braked.w * air
     gp[GP.TURN_MARGIN], gp[GP.CALM_WIND] = settings.turn_margin, settings.calm_wind
     gp[GP.GROUND] = ground
+    # the glide's true airspeed aloft over its airspeed near the ground, at one α: √(ρ/ρ(h))
+    env = getattr(model, "environment", None)
+    heights = ground + AIR_STEP * np.arange(AIR_POINTS)
+    rho = env.density(heights) if env is not None else np.array([density(h) for h in heights])
+    rho_low = env.density(np.array([low]))[0] if env is not None else density(low)
+    gp[GP.AIR_RATIO : GP.AIR_RATIO + AIR_POINTS] = np.sqrt(rho_low / np.asarray(rho, float))
     if forecast is not None:
         layer = final_leg * w0 / u0  # the height the final leg takes, unbraked
 

@@ -43,18 +43,21 @@ SPIRAL_MARGIN = 0.85
 #: The final joins its line into the wind aiming this fraction of the target's distance
 #: ahead along it (at least 30 m): the landing on the line, heading into the wind.
 LOOK_AHEAD = 0.5
-#: The final's glide control plans its glide down to this many flare heights, and holds
-#: its brakes to the flare: let go earlier (three flare heights, as it was), the canopy
-#: dives to its unbraked speed in the last seconds (8.8 m deeper than its new glide, the
-#: standard system from half brakes) and flares from the dive — 1,000 standard drops landed
-#: CEP50 45.7 m so, 41.9 m with the brakes held.
-RELEASE = 1.0
+#: Standard gravity (m/s²): the dive of letting the glide brakes go, ½(V₀² − V_b²)/g.
+G0 = 9.80665
 #: The final's glide control brakes only within this course error (rad): braked, a turn
 #: is slower and steeper, and a turn toward the target is no place to spend height.
 ON_COURSE = np.radians(20.0)
 #: Below this many final layers (the height the final leg flies through) the forecast's
 #: low-level wind the final is planned by is corrected by the error met there.
 NEAR = 2.0
+#: On the approach (the last turn margin above the flare) the final converges on its line
+#: at no more than this angle (rad).
+INTERCEPT = np.radians(15.0)
+#: The glide's true airspeed is tabulated at this many altitudes (AIR_ratio) ...
+AIR_POINTS = 17
+#: ... this far apart (m), from the ground up.
+AIR_STEP = 1000.0
 PHASE_NAMES = ("homing", "loiter", "final", "flare", "unguided")
 
 GUIDANCE_PARAMS = Layout(
@@ -98,6 +101,13 @@ GUIDANCE_PARAMS = Layout(
         Slot("final_layer", "m", "the height the final leg flies through (unbraked)"),
         Slot("near_wind_n", "m/s", "the forecast's wind from one to NEAR final layers, north"),
         Slot("near_wind_e", "m/s", "… east"),
+        Slot(
+            "air_ratio",
+            "—",
+            "the glide's true airspeed at AIR_POINTS altitudes AIR_STEP apart from the ground "
+            "up, over its airspeed near the ground (1/√ρ): the turn per deflection goes as it",
+            AIR_POINTS,
+        ),
         Slot("ground", "m", "ground elevation, m MSL"),
         Slot("reach", "m", "payload's depth below the canopy's quarter chord, m"),
     ),
@@ -165,6 +175,33 @@ def _glide_brake(gp, head_wind, distance, height):  # pragma: no cover - compile
             return step * (k - 1 + (height - previous) / (needed - previous))
         previous = needed
     return gp[GP.GLIDE_BRAKE]
+
+
+@njit(cache=True)
+def _glide_speed2(gp, brake):  # pragma: no cover - compiled
+    """The square of the glide's airspeed (m²/s²) at symmetric deflection `brake` (rad),
+    linear between the tabulated brakes."""
+    step = gp[GP.GLIDE_BRAKE] / (GLIDE_POINTS - 1)
+    if step <= 0.0:
+        return gp[GP.GLIDE_U] ** 2 + gp[GP.GLIDE_W] ** 2
+    f = min(max(brake / step, 0.0), GLIDE_POINTS - 1.0)
+    k = min(int(f), GLIDE_POINTS - 2)
+    f -= k
+    u = (1.0 - f) * gp[GP.GLIDE_U + k] + f * gp[GP.GLIDE_U + k + 1]
+    w = (1.0 - f) * gp[GP.GLIDE_W + k] + f * gp[GP.GLIDE_W + k + 1]
+    return u * u + w * w
+
+
+@njit(cache=True, inline="always")
+def air_ratio(gp, altitude):  # pragma: no cover - compiled
+    """The glide's true airspeed at `altitude` (m MSL) over its airspeed near the ground
+    (AIR_RATIO, linear between the tabulated altitudes; 1 where it is not tabulated)."""
+    if gp[GP.AIR_RATIO] <= 0.0:
+        return 1.0
+    f = min(max((altitude - gp[GP.GROUND]) / AIR_STEP, 0.0), AIR_POINTS - 1.0)
+    k = min(int(f), AIR_POINTS - 2)
+    f -= k
+    return (1.0 - f) * gp[GP.AIR_RATIO + k] + f * gp[GP.AIR_RATIO + k + 1]
 
 
 @njit(cache=True)
@@ -280,6 +317,10 @@ def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compil
     elif phase == LOITER and height <= needed:
         phase = FINAL
     reverse = 0.0  # a turn direction imposed on a reversal (0: the shorter way)
+    # the approach: the last turn margin above the flare, flown unbraked and steady down the
+    # final's line — no weave and no sharp intercept: a canopy still turning as it flares
+    # lands on a wing, and off the wind
+    approach = height <= gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * gp[GP.TURN_MARGIN]
     if phase == HOMING:
         target_course = np.arctan2(le - e, ln - n)
     elif phase == LOITER:
@@ -307,7 +348,10 @@ def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compil
         if windy and ahead > 0.0:  # onto the line into the wind, converging as it nears
             cross = -n * fe + e * fn  # right of the line, m
             look = max(LOOK_AHEAD * ahead, 30.0)
-            target_course = np.arctan2(fe, fn) - np.arctan2(cross, look)
+            intercept = np.arctan2(cross, look)
+            if approach:
+                intercept = min(max(intercept, -INTERCEPT), INTERCEPT)
+            target_course = np.arctan2(fe, fn) - intercept
         elif windy or phase == FLARE:
             # past the target into the wind, or flaring: straight on along the final's line.
             # Turning back to a target overflown lands downwind, and a turn in the flare
@@ -317,7 +361,7 @@ def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compil
         # a weave only once the turn toward the target is done: a reversal asked in the
         # middle of that turn sends a slow-turning canopy round a loop
         aimed = abs(_wrap(target_course - course)) < MAX_WEAVE + ON_COURSE
-        if phase == FINAL and aimed and height > steepest and height > 0.0:
+        if phase == FINAL and aimed and height > steepest and not approach:
             beta = np.arccos(max(steepest / height, np.cos(MAX_WEAVE)))
             cross = -n * fe + e * fn  # right of the final line through the target, m
             if cross * gs[GS.SIDE] > 0.5 * gp[GP.HALF_WIDTH]:
@@ -334,11 +378,16 @@ def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compil
     if phase == FLARE:
         sym = gp[GP.FLARE_BRAKE]
     elif phase == FINAL and abs(error) < ON_COURSE:  # the glide's slope only once aimed
-        # the glide planned to RELEASE flare heights, the unbraked glide's below that
-        release = RELEASE * gp[GP.FLARE_HEIGHT]
-        if height > release:
-            last = release * max(gp[GP.GLIDE_U] - along_wind, 0.5) / gp[GP.GLIDE_W]
-            reach = max(to_target - last, 0.0)
+        # the glide planned down to the approach, where the brakes are let go: the flare then
+        # starts from the unbraked glide its height is set for (from the glide brakes, the
+        # small system touched down at 2.9 m/s, not 1.4). Letting them go, the canopy dives
+        # to its unbraked speed, ½(V₀² − V_b²)/g below its new glide: planned for
+        if not approach:
+            b = min(max(min(gs[GS.BRAKE_L], gs[GS.BRAKE_R]), 0.0), gp[GP.GLIDE_BRAKE])
+            dive = 0.5 * (_glide_speed2(gp, 0.0) - _glide_speed2(gp, b)) / G0
+            release = gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * gp[GP.TURN_MARGIN]
+            last = (release - dive) * max(gp[GP.GLIDE_U] - along_wind, 0.5) / gp[GP.GLIDE_W]
+            reach = max(to_target - max(last, 0.0), 0.0)
             sym = _glide_brake(gp, along_wind, reach, height - release)
     _control(nav, dt_control, rate, airspeed, sym, gp, gs)
     gs[GS.PHASE] = phase
@@ -356,7 +405,8 @@ def _homing(nav, dt_control, phase, course, airspeed, gp, gs):  # pragma: no cov
     limit = min(gp[GP.MAX_RATE], SPIRAL_MARGIN * gp[GP.SPIRAL_ACCEL] / max(airspeed, 1.0))
     rate = 0.0 if abs(error) < gp[GP.DEAD_BAND] else np.sign(error) * limit
     gs[GS.RATE_CMD] = rate
-    asym = min(max(gp[GP.RATE_GAIN] * rate, -gp[GP.MAX_ASYM]), gp[GP.MAX_ASYM])
+    gain = gp[GP.RATE_GAIN] / air_ratio(gp, nav[2])
+    asym = min(max(gain * rate, -gp[GP.MAX_ASYM]), gp[GP.MAX_ASYM])
     _actuate(dt_control, asym, gp[GP.FLARE_BRAKE] if phase == FLARE else 0.0, gp, gs)
     gs[GS.PHASE] = phase
 
@@ -365,16 +415,26 @@ def _homing(nav, dt_control, phase, course, airspeed, gp, gs):  # pragma: no cov
 def _control(nav, dt_control, rate, airspeed, sym, gp, gs):  # pragma: no cover
     """The turn rate asked (rad/s), within max_rate and the spiral boundary (at `airspeed`,
     m/s), flown by asymmetric deflection — the feedforward of the rate, PI on its error —
-    on top of the symmetric deflection `sym` (rad)."""
+    on top of the symmetric deflection `sym` (rad). At one deflection the turn's radius
+    holds and its rate goes as the true airspeed, so the deflection per rate is scheduled
+    by 1/AIR_RATIO: at 3,400 m, 17 % faster than near the ground, the feedforward tuned
+    there turned the standard system 25 % past the rate asked, beyond the spiral boundary."""
     limit = min(gp[GP.MAX_RATE], SPIRAL_MARGIN * gp[GP.SPIRAL_ACCEL] / max(airspeed, 1.0))
+    saturated = abs(rate) >= limit
     rate = min(max(rate, -limit), limit)
     gs[GS.RATE_CMD] = rate
-    # control: feedforward of the rate asked, PI on its error; + pulls the right side
+    # control: feedforward of the rate asked, PI on its error; + pulls the right side. The
+    # integral is held while the rate asked is at its limit, unless it unwinds: a large
+    # canopy's turn builds up over some 9 s, and the integral wound up meanwhile carried
+    # the standard system's S-turn reversals 20 % past the spiral boundary for 10–15 s
+    # (116 of 1,000 drops over the sounding, 2 with it held)
     err = rate - nav[6]
-    gs[GS.INTEGRAL] += gp[GP.KI] * err * dt_control
+    if not saturated or err * rate < 0.0:
+        gs[GS.INTEGRAL] += gp[GP.KI] * err * dt_control
     cap = gp[GP.MAX_ASYM]
     gs[GS.INTEGRAL] = min(max(gs[GS.INTEGRAL], -cap), cap)
-    asym = gp[GP.RATE_GAIN] * (rate + gp[GP.KP] * err) + gp[GP.RATE_GAIN] * gs[GS.INTEGRAL]
+    gain = gp[GP.RATE_GAIN] / air_ratio(gp, nav[2])
+    asym = gain * (rate + gp[GP.KP] * err) + gain * gs[GS.INTEGRAL]
     asym = min(max(asym, -cap), cap)
     _actuate(dt_control, asym, sym, gp, gs)
 
