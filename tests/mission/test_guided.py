@@ -250,6 +250,59 @@ def test_the_standard_system_lands_the_shipped_missions(mission, within):
         assert abs(off) < 30.0
 
 
+def test_the_approach_is_flown_steady_and_unbraked(small):
+    """The last turn margin above the flare: the glide brakes let go (within the 1.5 s their
+    lines take to run out), no weave and no sharp intercept — the payload's course within
+    15° of the final's line and the canopy's turn rate under 2°/s as it flares; the flare
+    from that unbraked glide touches down under 0.6 of the glide's sink (1.8 m/s against
+    3.6; 2.9 m/s, 0.8 of it, when the flare started from the glide brakes)."""
+    model, gp = small
+    f = fly(model, _start(model), gp, wind=_wind(3.0, 45.0), duration=1200.0, record_every=5)
+    s, t = f.states[0][f.valid[0]], f.t[f.valid[0]]
+    brakes, phases = f.brakes[0][f.valid[0]], f.phases[0][f.valid[0]]
+    reach = model.payload_offset[2]
+    height = -s[:, S6.Z] - reach
+    top = gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * gp[GP.TURN_MARGIN]
+    final = phases == 2
+    approach = final & (height <= top)
+    start = t[np.argmax(approach)]
+    settled = approach & (t >= start + 1.5)
+    assert np.sum(settled) > 20  # some 6 s of it, every 0.1 s
+    # no symmetric part: the lines' first-order lag (0.2 s) leaves under 0.5° after 1.5 s
+    assert np.max(np.min(brakes[settled], axis=1)) < math.radians(0.5)
+    line = math.radians(45.0) + math.pi  # into the wind: the final's direction
+    course = np.array([math.atan2(v[1], v[0]) for v in map(_ground_velocity, s[settled])])
+    off = (course - line + math.pi) % (2 * math.pi) - math.pi
+    assert np.max(np.abs(off)) < math.radians(15.0)
+    flare = np.argmax(phases == 3)
+    assert abs(heading_rate(s[flare])) < math.radians(2.0)
+    assert f.touchdown().w < 0.6 * gp[GP.SINK]
+
+
+def test_the_turn_gain_is_scheduled_by_the_true_airspeed():
+    """AIR_RATIO holds the glide's true airspeed aloft over its airspeed near the ground,
+    √(ρ_low/ρ) in the drop's own air; read between its 1,000 m steps it is that ratio to
+    0.1 % up to 10 km above the ground (the hot day's sounding; measured 0.09 %) and to
+    0.4 % across the tropopause's kink (0.38 % at 11 km); and over the sounding's nominal drop
+    the S-turns keep inside §8.3's spiral boundary: under 1 s past it in all (44 s with
+    the gain fixed at the ground's and the integral let wind up, 31 s with the gain
+    scheduled alone — the Python controller's run, every control period)."""
+    from ramair.mission import load_mission
+    from ramair.mission.flight import fly_mission
+    from ramair.mission.guidance import air_ratio
+
+    mission = load_mission(EXAMPLES / "missions" / "standard-25000ft.toml")
+    result = fly_mission(mission, record_every=200)
+    gp, env = result.gp, mission.environment
+    low = env.ground + 200.0
+    rho = env.density
+    for altitude in np.linspace(env.ground, env.ground + 16_000.0, 161):
+        exact = math.sqrt(rho(np.array([low]))[0] / rho(np.array([altitude]))[0])
+        within = 1e-3 if altitude < env.ground + 10_000.0 else 4e-3
+        assert air_ratio(gp, altitude) == pytest.approx(exact, rel=within)
+    assert result.flight.spiral_total[0] < 1.0
+
+
 def test_the_standard_system_in_a_light_wind(small):
     """From 35,000 ft and 20 km in a steady 4 m/s wind from the west, over sea-level
     ground: within 50 m (measured 15 m), the last leg into the wind."""
