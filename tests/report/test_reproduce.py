@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from ramair.report.claims import CLAIMS
+from ramair.report.claims import CLAIMS, TOLERANCES
 from ramair.report.figures import DIAGRAMS, FIGURES
 from tests.report.browser import chromium, render
 from tests.test_cli import ramair
@@ -45,6 +45,26 @@ def test_every_claim_has_a_computed_ramair_value(reproduction):
     assert data["claims_within"] == sum(c["within"] for c in claims)
 
 
+def test_the_headline_counts_predictions_alone(reproduction):
+    """The CSV has a kind and a reason for every row that owes one; the page's headline is
+    "N of M predictions within", the other kinds counted apart."""
+    import csv
+
+    out, data = reproduction
+    with (out / "claims.csv").open(encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    assert {"kind", "reason", "parameter", "mark"} <= set(rows[0])
+    for row in rows:
+        assert row["kind"] in ("input", "fitted", "derived", "predicted"), row
+        assert row["kind"] == "predicted" or row["reason"], row
+    predicted = [c for c in data["claims"] if c["kind"] == "predicted"]
+    within = sum(c["within"] for c in predicted)
+    assert (data["predictions_within"], data["predictions_total"]) == (within, len(predicted))
+    page = (out / "index.html").read_text(encoding="utf-8")
+    assert f"{within} of {len(predicted)} predictions within their band" in page
+    assert len(data["inconsistencies"]) == 4
+
+
 def test_the_table_reports_misses_honestly(reproduction):
     # Values the model is known to miss stay in the table as misses (see the issue notes).
     _, data = reproduction
@@ -65,4 +85,5 @@ def test_reproduction_page_renders_with_every_figure(reproduction):
     assert len(shown["images"]) == len(FIGURES)
     for image in shown["images"]:
         assert image["complete"] and image["width"] > 200 and image["height"] > 100, image
-    assert shown["rows"] == len(CLAIMS) + len(DIAGRAMS)
+    # the claims, the figures not drawn, the model tolerances, the four inconsistencies
+    assert shown["rows"] == len(CLAIMS) + len(DIAGRAMS) + len(TOLERANCES) + 4
