@@ -156,11 +156,9 @@ def _wing_curves(what: str, A_values):
             c = m.wing(A).coefficients(ALPHA)
             y = {"CL": c.CL, "CD": c.CD, "LD": c.CL / c.CD}[what]
             ax.plot(np.degrees(ALPHA), y, label=f"A = {A:g}, eqs (3)–(4)")
-        if len(A_values) == 1:
-            ax.set_title(
-                "theory (the Notre Dame and NASA data of the figure are not kept)", fontsize=9
-            )
-        ax.legend(fontsize=8)
+        # the figure's one title is the caption; the note goes with the curves it qualifies
+        note = "theory: the figure's Notre Dame and NASA data are not kept"
+        ax.legend(fontsize=8, title=note if len(A_values) == 1 else None, title_fontsize=8)
         return fig
 
     return draw
@@ -169,17 +167,22 @@ def _wing_curves(what: str, A_values):
 def fig_15(m: Models):
     base = m.system("basic-300m2")
     fig, ax = _axes("angle of attack α (deg)", "lift coefficient $C_L$")
-    for rb in (0.4, 0.6, 0.8, 1.0, 1.5, np.inf):
-        if np.isinf(rb):
-            c = m.wing(3.0).coefficients(ALPHA)
-            label = "wing alone (no anhedral)"
-        else:
-            c = ParachuteAero.from_system(base, aspect_ratio=3.0, length_ratio=rb).coefficients(
-                ALPHA
-            )
-            label = f"R/b = {rb:g}"
-        ax.plot(np.degrees(ALPHA), c.canopy.CL, label=label)
-    ax.legend(fontsize=8, title="A = 3.0, eq (5)", title_fontsize=8)
+    beyond = False
+    for rb in (0.4, 0.6, 0.8, 1.0, 1.5):
+        aero = ParachuteAero.from_system(base, aspect_ratio=3.0, length_ratio=rb)
+        _, stalled = plots.plot_stall(
+            ax,
+            np.degrees(ALPHA),
+            aero.coefficients(ALPHA).canopy.CL,
+            ALPHA - aero.stall_angle(),
+            f"R/b = {rb:g}",
+        )
+        beyond |= stalled
+    # the wing alone of §3 (WingAero) states no stall angle: drawn whole, as it is modelled
+    c = m.wing(3.0).coefficients(ALPHA)
+    ax.plot(np.degrees(ALPHA), c.canopy.CL, label="wing alone (no anhedral; no stall modelled)")
+    title = "A = 3.0, eq (5)" + (f"; {plots.BEYOND_STALL}" if beyond else "")
+    ax.legend(fontsize=8, title=title, title_fontsize=8)
     return fig
 
 
@@ -199,9 +202,16 @@ def _design_grid(name: str):
 def _area(inlet: float, CL: float):
     def draw(m: Models):
         S = np.geomspace(10.0, 1000.0, 60)
-        sweep = sweep_area(m.system("basic-300m2"), S, CL=CL, inlet_height=inlet)
+        # lines per area unrounded: whole lines step the line drag by a line's share, which
+        # below ~50 m² (under 45 lines) makes the curve jagged where the reference draws the
+        # trend of the design rule
+        sweep = sweep_area(
+            m.system("basic-300m2"), S, CL=CL, inlet_height=inlet, continuous_lines=True
+        )
         fig, ax = _axes("wing area S (m²)", f"L/D at $C_L$ = {CL:g}")
-        ax.semilogx(S, sweep.L_D, label=f"basic design, inlet {inlet:g}c")
+        ax.semilogx(
+            S, sweep.L_D, label=f"basic design, inlet {inlet:g}c, one line per 1.11 m² (unrounded)"
+        )
         ax.legend(fontsize=8)
         return fig
 
@@ -215,8 +225,7 @@ def fig_22(m: Models):
     for j, ld in enumerate(chart.L_D):
         (line,) = ax.plot(loading, chart.u[:, j], label=f"u, L/D {ld:g}")
         ax.plot(loading, chart.w[:, j], "--", color=line.get_color(), lw=1)
-    ax.set_title("sea level, $C_L$ 0.5; dashed: rate of descent w", fontsize=9)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, title="sea level, $C_L$ 0.5; dashed: rate of descent w", title_fontsize=8)
     return fig
 
 
@@ -225,10 +234,37 @@ def _moments(name: str, changes: dict, brake_deg: float, mus=(0.0, 3.0, 6.0, 9.0
         s = m.system(name).with_changes(**changes) if changes else m.system(name)
         curves = moment_curves(s, np.radians(mus), np.radians(brake_deg))
         return plots.moment_curves_figure(
-            curves, f"S 300 m², A 2.5, R/b {s.length_ratio:g}, δ = {brake_deg:g}°"
+            curves, None, f"A {s.canopy.aspect_ratio:g}, R/b {s.length_ratio:g}, δ = {brake_deg:g}°"
         )
 
     return draw
+
+
+#: What each brake-sweep figure plots: (trim attribute or "L/D" or "ground", label, scale).
+BRAKE_CURVES = {
+    "coef": (("CL", "$C_L$", 1.0), ("CD", "$C_D$", 1.0), ("L/D", "L/D", 1.0)),
+    "angles": (
+        ("alpha", "α", 180 / np.pi),
+        ("gamma", "γ", 180 / np.pi),
+        ("theta", "θ", 180 / np.pi),
+    ),
+    "speeds": (("V", "V", 1.0), ("u", "u (horizontal)", 1.0), ("w", "w (rate of descent)", 1.0)),
+    "ground": (("ground", "over the ground", 1.0), ("gamma", "through the air", 180 / np.pi)),
+}
+BRAKE_LABELS = {
+    "coef": "coefficient, L/D",
+    "angles": "angle (deg)",
+    "speeds": "speed (m/s)",
+    "ground": "glide angle (deg)",
+}
+
+
+def _brake_curve(trims, key: str, scale: float) -> np.ndarray:
+    if key == "L/D":
+        return np.array([t.L_D for t in trims])
+    if key == "ground":
+        return np.asarray(ground_gamma_deg(trims), dtype=float)
+    return scale * np.array([getattr(t, key) for t in trims])
 
 
 def _brakes(what: str):
@@ -236,34 +272,17 @@ def _brakes(what: str):
         s = m.system("standard-300m2")
         headwind = 10.0 if what == "ground" else 0.0
         sweep = brake_sweep(s, np.radians(np.linspace(0, 90, 31)), 400.0, headwind)
-        rows = [(np.degrees(d), t) for d, t in zip(sweep.brakes, sweep.trims, strict=True) if t]
-        d = np.array([r[0] for r in rows])
-
-        def col(k):
-            return np.array([getattr(t, k) for _, t in rows])
-
-        labels = {
-            "coef": "coefficient, L/D",
-            "angles": "angle (deg)",
-            "speeds": "speed (m/s)",
-            "ground": "glide angle (deg)",
-        }
-        fig, ax = _axes("trailing-edge deflection δ (deg)", labels[what])
-        if what == "coef":
-            for k, lab in (("CL", "$C_L$"), ("CD", "$C_D$")):
-                ax.plot(d, col(k), label=lab)
-            ax.plot(d, col("CL") / col("CD"), label="L/D")
-        elif what == "angles":
-            for k, lab in (("alpha", "α"), ("gamma", "γ"), ("theta", "θ")):
-                ax.plot(d, np.degrees(col(k)), label=lab)
-        elif what == "speeds":
-            for k, lab in (("V", "V"), ("u", "u (horizontal)"), ("w", "w (rate of descent)")):
-                ax.plot(d, col(k), label=lab)
-        else:
-            ax.plot(d, ground_gamma_deg([t for _, t in rows]), label="over the ground")
-            ax.plot(d, np.degrees(col("gamma")), "--", label="through the air")
-            ax.set_title("10 m/s head wind", fontsize=9)
-        ax.legend(fontsize=8)
+        trims = [t for t in sweep.trims if t]
+        d = np.degrees([b for b, t in zip(sweep.brakes, sweep.trims, strict=True) if t])
+        # the trim's own stall flag, alpha > stall_alpha, as a margin to cut the curves at
+        margin = np.array([t.alpha - t.stall_alpha for t in trims])
+        fig, ax = _axes("trailing-edge deflection δ (deg)", BRAKE_LABELS[what])
+        beyond = False
+        for key, label, scale in BRAKE_CURVES[what]:
+            y = _brake_curve(trims, key, scale)
+            beyond |= plots.plot_stall(ax, d, y, margin, label)[1]
+        # Fig 36's head wind is in its caption, the figure's one title
+        ax.legend(fontsize=8, title=plots.BEYOND_STALL if beyond else None, title_fontsize=8)
         return fig
 
     return draw
@@ -286,13 +305,26 @@ def _response(stem: str, part: str):
             ax.plot(t, c["theta_deg"][ok], label="θ (payload)")
             ax.plot(t, c["gamma_deg"][ok], label="γ")
             ax2 = ax.twinx()
-            ax2.plot(t, c["brake_left_deg"][ok], ":", color="0.4", label="brakes")
+            ax2.plot(t, c["brake_left_deg"][ok], ":", color="0.4", label="brakes (right axis)")
             ax2.set_ylabel("brake deflection (deg)")
             ax2.set_ylim(0, 180)
-        ax.legend(fontsize=8, loc="upper right")
+        _legend_of_twins(fig, ax)
         return fig
 
     return draw
+
+
+def _legend_of_twins(fig, ax) -> None:
+    """One legend naming the lines of `ax` and of every axes sharing its place (its twins):
+    a legend per axes would name only its own lines, or overprint the other's. It goes on
+    the twin drawn last, so no twin's line is drawn over it."""
+    twins = [a for a in fig.axes if a.get_position().bounds == ax.get_position().bounds]
+    handles, labels = [], []
+    for a in twins:
+        h, lab = a.get_legend_handles_labels()
+        handles += h
+        labels += lab
+    twins[-1].legend(handles, labels, fontsize=8, loc="upper right")
 
 
 def _opening(which: str):

@@ -76,16 +76,67 @@ def section_figure(ch: SectionCharacteristics, cp_alphas_deg=(0.0, 5.0, 10.0)):
     return fig
 
 
-def moment_curves_figure(curves, title: str = ""):
-    """Figs 27–30, 34–35: C_M about the canopy quarter chord against α for several μ."""
+#: Said once in a legend whose curves are dashed beyond the stall.
+BEYOND_STALL = "dashed: beyond the stall"
+
+
+def stall_pieces(x, y, margin) -> list[tuple[np.ndarray, np.ndarray, bool]]:
+    """A curve cut where `margin` (α − α_stall: > 0 beyond the stall) changes sign, as
+    (x, y, stalled) pieces; each cut is interpolated onto the stall so the pieces join
+    there rather than at the nearest sample."""
+    x, y, m = (np.asarray(v, dtype=float) for v in (x, y, margin))
+    pieces = []
+    xs, ys = [x[0]], [y[0]]
+    for i in range(1, x.size):
+        if (m[i] > 0) != (m[i - 1] > 0):
+            f = m[i - 1] / (m[i - 1] - m[i])
+            xc, yc = x[i - 1] + f * (x[i] - x[i - 1]), y[i - 1] + f * (y[i] - y[i - 1])
+            pieces.append((np.array([*xs, xc]), np.array([*ys, yc]), bool(m[i - 1] > 0)))
+            xs, ys = [xc], [yc]
+        xs.append(x[i])
+        ys.append(y[i])
+    pieces.append((np.array(xs), np.array(ys), bool(m[-1] > 0)))
+    return pieces
+
+
+def plot_stall(ax, x, y, margin, label: str | None = None, **style) -> tuple[str, bool]:
+    """Plot y against x solid before the stall and dashed beyond it (see `stall_pieces`),
+    in one colour under one legend entry; returns the colour and whether any of the curve
+    lies beyond the stall."""
+    pieces = stall_pieces(x, y, margin)
+    # the legend shows the curve as it looks where the model holds
+    named = next((k for k, (_, _, stalled) in enumerate(pieces) if not stalled), 0)
+    color = style.pop("color", None)
+    for k, (px, py, stalled) in enumerate(pieces):
+        (line,) = ax.plot(
+            px,
+            py,
+            "--" if stalled else "-",
+            color=color,
+            label=label if k == named else "_nolegend_",
+            **style,
+        )
+        color = line.get_color()
+    return color, any(stalled for _, _, stalled in pieces)
+
+
+def moment_curves_figure(curves, title: str | None = "", conditions: str = ""):
+    """Figs 27–30, 34–35: C_M about the canopy quarter chord against α for several μ.
+
+    title: the axes title ("" a default naming the brakes; None none, for a caller that
+    titles the figure itself); conditions: put before the legend's title."""
     fig, ax = plt.subplots(figsize=(7.5, 5))
     a_deg = np.degrees(curves.alpha)
+    beyond = False
     for mu, cm in zip(np.degrees(curves.rigging), curves.CM, strict=True):
-        (line,) = ax.plot(a_deg, cm, lw=1.4, label=f"μ = {mu:g}°")
+        color, stalled = plot_stall(
+            ax, a_deg, cm, curves.alpha - curves.stall_alpha, f"μ = {mu:g}°", lw=1.4
+        )
+        beyond |= stalled
         s = np.sign(cm)
         for i in np.flatnonzero((s[:-1] > 0) & (s[1:] <= 0)):  # stable trims
             a0 = a_deg[i] - cm[i] * (a_deg[i + 1] - a_deg[i]) / (cm[i + 1] - cm[i])
-            ax.plot(a0, 0.0, "o", color=line.get_color(), ms=5)
+            ax.plot(a0, 0.0, "o", color=color, ms=5)
     ax.axhline(0.0, color="0.4", lw=0.8)
     ax.axvline(np.degrees(curves.stall_alpha), color="0.5", ls="--", lw=1)
     ax.annotate(
@@ -100,9 +151,12 @@ def moment_curves_figure(curves, title: str = ""):
     )
     ax.set_xlabel("angle of attack α (deg)")
     ax.set_ylabel("system pitching moment $C_M$ about c/4")
-    ax.set_title(title or f"pitching moment, brakes {np.degrees(curves.brake):g}°")
+    if title is not None:
+        ax.set_title(title or f"pitching moment, brakes {np.degrees(curves.brake):g}°")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, title="rigging angle (dots: stable trims)", title_fontsize=8)
+    notes = [conditions] if conditions else []
+    notes.append("rigging angle (dots: stable trims" + (f"; {BEYOND_STALL})" if beyond else ")"))
+    ax.legend(fontsize=8, title="\n".join(notes), title_fontsize=8)
     return fig
 
 
@@ -289,12 +343,33 @@ def montecarlo_figure(rows: list[dict], accuracy, title: str = ""):
     return fig
 
 
+def force_steps_broken(t, force):
+    """The force history with a NaN between the two rows the integrator records at a step
+    of the force law (left and right limits at one time, e.g. where a stage's inflation ends
+    and the added mass stops growing): drawn as a break, not as a vertical line through
+    forces the lines never carried."""
+    t, force = np.asarray(t, dtype=float), np.asarray(force, dtype=float)
+    steps = np.flatnonzero(np.diff(t) == 0.0) + 1
+    return np.insert(t, steps, np.nan), np.insert(force, steps, np.nan)
+
+
+#: Headroom above the highest force for the peaks' labels, as a fraction of the force range:
+#: a label sits 4 pt above its peak and is about 10 pt tall, ~7 % of the panel's height.
+PEAK_LABEL_ROOM = 0.15
+#: The top of the figure left free for a title added by the caller (reproduce titles every
+#: figure after drawing it), as a fraction of the figure's height.
+TITLE_ROOM = 0.05
+
+
 def opening_figure(cols: dict, peaks, weight: float, title: str = ""):
     """Figs 56–57: line force against time with each stage's peak (and the payload's load in
     g, for a suspended weight `weight` N); speed, path angle and the canopy's open fraction."""
     t = cols["t"]
     fig, (ax_f, ax_v) = plt.subplots(2, 1, figsize=(9, 7.5), sharex=True)
-    ax_f.plot(t, cols["force_N"] / 1000.0, label="line force")
+    broken = force_steps_broken(t, cols["force_N"])
+    steps = np.isnan(broken[0]).any()
+    label = "line force" + (" (breaks: its steps as a stage opens fully)" if steps else "")
+    ax_f.plot(broken[0], broken[1] / 1000.0, label=label)
     for p in peaks:
         ax_f.plot(p.time_s, p.force_N / 1000.0, "o", color="C3")
         ax_f.annotate(
@@ -304,6 +379,8 @@ def opening_figure(cols: dict, peaks, weight: float, title: str = ""):
             xytext=(6, 4),
             fontsize=8,
         )
+    low, high = ax_f.get_ylim()
+    ax_f.set_ylim(low, high + PEAK_LABEL_ROOM * (high - low))  # the labels inside the panel
     ax_f.set_ylabel("force (kN)")
     ax_g = ax_f.twinx()
     ax_g.set_ylim(np.array(ax_f.get_ylim()) * 1000.0 / weight)
@@ -312,19 +389,31 @@ def opening_figure(cols: dict, peaks, weight: float, title: str = ""):
     ax_v.plot(t, cols["gamma_deg"], label="flight-path angle below horizontal (deg)")
     ax_v.set_ylabel("speed (m/s), angle (deg)")
     ax_a = ax_v.twinx()
-    ax_a.plot(t, cols["area_fraction"], ":", color="C2", label="open fraction of S0")
+    ax_a.plot(t, cols["area_fraction"], ":", color="C2", label="open fraction of S0", clip_on=False)
     ax_a.set_ylabel("open fraction of S0")
-    ax_a.set_ylim(0.0, 1.6)
+    # fully open is 1; an overshoot of the force-coefficient method's C_F/C_F,steady would
+    # lift the top rather than be cut off
+    ax_a.set_ylim(0.0, max(1.0, float(np.nanmax(cols["area_fraction"]))))
     ax_v.set_xlabel("time from line stretch (s)")
     for a in (ax_f, ax_v):
         a.grid(True, alpha=0.3)
     ax_f.legend(fontsize=8, loc="upper right")
     lines = ax_v.get_legend_handles_labels()
     extra = ax_a.get_legend_handles_labels()
-    ax_v.legend(lines[0] + extra[0], lines[1] + extra[1], fontsize=8, loc="upper right")
+    # below the panel: the open fraction runs along its top once the canopy is open
+    ax_v.legend(
+        lines[0] + extra[0],
+        lines[1] + extra[1],
+        fontsize=8,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.14),
+        ncol=3,
+    )
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
+        fig.tight_layout()
+    else:
+        fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - TITLE_ROOM))
     return fig
 
 

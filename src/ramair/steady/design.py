@@ -7,7 +7,7 @@ with arrays of design parameters and solved for α at all points at once.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import ClassVar
 
 import numpy as np
@@ -242,6 +242,8 @@ def sweep_area(
     CL: float = DESIGN_CL,
     inlet_height: float | None = None,
     lines_per_area: float = LINES_PER_AREA,
+    *,
+    continuous_lines: bool = False,
 ) -> AreaSweep:
     """L/D at design `CL` against canopy area, lines scaled with area (Figs 18–20).
 
@@ -249,6 +251,8 @@ def sweep_area(
     (default one per 1.11 m², §4.4). Aspect ratio, R/b and line diameter are the system's.
     A measured canopy table is honoured: its coefficients at every area (a geometric scale
     copy of the measured canopy), the lines and store from the equations.
+    continuous_lines: the line drag of lines_per_area·S lines unrounded, for a curve against
+    area without the steps of whole lines (`line_count` stays the nearest whole number).
     """
     _check_cl(CL)
     if not lines_per_area > 0:
@@ -260,6 +264,8 @@ def sweep_area(
         # the ends of the sweep must each be a valid system (the file's envelope)
         scaled.with_changes(canopy={"area": float(area), "inlet_height": h})
     aero = ParachuteAero.from_system(scaled, area=S, inlet_height=h)
+    if continuous_lines:
+        aero = _unrounded_lines(scaled, aero, S, h, lines_per_area)
     if system.canopy.table is not None:
         # a measured canopy scaled geometrically: its coefficients are the table's at every
         # area; the lines (count with area, eq 6) and the store scale as the equations say
@@ -283,6 +289,18 @@ def sweep_area(
         CD=c.CD,
         alpha=alpha,
     )
+
+
+def _unrounded_lines(
+    system: System, aero: ParachuteAero, S: np.ndarray, h: float, lines_per_area: float
+) -> ParachuteAero:
+    """`aero` with the line drag factor of lines_per_area·S lines, not rounded to whole ones.
+
+    Eq (6)'s f = κ·C_d·n·R·d/S is linear in n: the factor of one line at each area (same R,
+    d, κ, C_d as the system's) times the unrounded count."""
+    one = system.with_changes(lines={"count": 1, "per_area": None})
+    per_line = ParachuteAero.from_system(one, area=S, inlet_height=h).line_factor
+    return replace(aero, line_factor=per_line * (lines_per_area * S))
 
 
 def _grid(
