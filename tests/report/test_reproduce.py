@@ -46,7 +46,7 @@ def test_every_claim_has_a_computed_ramair_value(reproduction):
 
 
 def test_the_headline_counts_predictions_alone(reproduction):
-    """The CSV has a kind and a reason for every row that owes one; the page's headline is
+    """The CSV has a kind and a reason for every row; the page's headline is
     "N of M predictions within", the other kinds counted apart."""
     import csv
 
@@ -56,7 +56,7 @@ def test_the_headline_counts_predictions_alone(reproduction):
     assert {"kind", "reason", "parameter", "mark"} <= set(rows[0])
     for row in rows:
         assert row["kind"] in ("input", "fitted", "derived", "predicted"), row
-        assert row["kind"] == "predicted" or row["reason"], row
+        assert row["reason"], row  # why its kind, and why its band
     predicted = [c for c in data["claims"] if c["kind"] == "predicted"]
     within = sum(c["within"] for c in predicted)
     assert (data["predictions_within"], data["predictions_total"]) == (within, len(predicted))

@@ -140,6 +140,17 @@ class Claim:
         d = self.half_band
         return (self.reference - d, self.reference + d)
 
+    @property
+    def why(self) -> str:
+        """The row's reason: its own, or, for a prediction banded by the rule, the rule's
+        parts (the stated digit's and the type's tolerance)."""
+        if self.reason:
+            return self.reason
+        digit = 0.5 * last_digit(self.stated)
+        tol = TOLERANCES[self.type]
+        share = f"{100 * tol.size:g} %" if tol.relative else f"{tol.size:g}°"
+        return f"predicted: ±{digit:g} (half the stated digit) + {share} ({self.type})"
+
     def value(self, m) -> Value:
         v = QUANTITIES[self.compute](m, **self.args)
         return v if isinstance(v, Value) else Value(float(v))
@@ -155,7 +166,7 @@ class Claim:
             "band": [low, high],
             "unit": self.unit,
             "kind": self.kind,
-            "reason": self.reason,
+            "reason": self.why,
             "parameter": self.parameter,
             "ramair": v.value,
             "mark": v.mark,
