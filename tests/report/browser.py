@@ -63,3 +63,22 @@ def render(page_path: Path) -> dict:
         "rows": rows,
         "sections": sections,
     }
+
+
+def screenshot(page_path: Path, png: Path, width: int = 1300) -> tuple[int, int]:
+    """A full-page screenshot of `page_path` into `png`, `width` px wide (the size of a
+    reader's window); its width and height in px."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=chromium(), args=FLAGS)
+        try:
+            page = browser.new_page(viewport={"width": width, "height": 900})
+            page.goto(Path(page_path).resolve().as_uri(), wait_until="load")
+            page.screenshot(path=str(png), full_page=True)
+            size = page.evaluate(
+                "() => [document.documentElement.scrollWidth, document.body.scrollHeight]"
+            )
+        finally:
+            browser.close()
+    return int(size[0]), int(size[1])

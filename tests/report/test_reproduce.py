@@ -9,7 +9,7 @@ import pytest
 
 from ramair.report.claims import CLAIMS, TOLERANCES
 from ramair.report.figures import DIAGRAMS, FIGURES
-from tests.report.browser import chromium, render
+from tests.report.browser import chromium, render, screenshot
 from tests.test_cli import ramair
 
 #: The figures the issue names: 4–22, 27–52, 56–57, less the drawings among them.
@@ -87,3 +87,20 @@ def test_reproduction_page_renders_with_every_figure(reproduction):
         assert image["complete"] and image["width"] > 200 and image["height"] > 100, image
     # the claims, the figures not drawn, the model tolerances, the four inconsistencies
     assert shown["rows"] == len(CLAIMS) + len(DIAGRAMS) + len(TOLERANCES) + 4
+
+
+def test_the_reproduction_page_is_screenshotted(reproduction, tmp_path):
+    """The page as a reader sees it, in headless Chromium at a 1,300 px window: it does not
+    spill sideways (the claims table fits the width), and it holds its four parts — the
+    claims, the tolerances, the inconsistencies and the figures — down a long page. (The
+    PNG was looked at: docs/reproduction.md.)"""
+    chromium()
+    out, _ = reproduction
+    png = tmp_path / "reproduction.png"
+    width, height = screenshot(out / "index.html", png)
+    assert width <= 1300
+    assert height > 10_000
+    assert png.stat().st_size > 100_000
+    page = (out / "index.html").read_text(encoding="utf-8")
+    for part in ("Model tolerances", "Where the reference disagrees with itself", "Figures"):
+        assert f"<h2>{part}" in page
