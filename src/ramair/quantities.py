@@ -55,3 +55,11 @@ class Quantity:
 
 #: Shorthand for `Quantity`, so that declarations read as one line each.
 quantity = Quantity
+
+
+def whole(value: object) -> object:
+    """A float that is a whole number as an int, so that a table shows 5229 kg, not
+    5229.000 kg; anything else unchanged."""
+    if isinstance(value, float) and math.isfinite(value) and value.is_integer():
+        return int(value) if abs(value) < 1e15 else value
+    return value

@@ -225,12 +225,14 @@ def test_section_options(data):
 @settings(max_examples=examples(2, 40))
 @given(data=st.data())
 def test_report_options(data):
-    """`report` is slow (seconds a run), so few examples: mostly bad deployment values."""
+    """`report` is slow (seconds a run), so few examples: mostly bad deployment and head-wind
+    values."""
     spec = {
         "--altitude": s.float_text(0.0, 5000.0),
         "--deploy-speed": s.float_text(5.0, 100.0),
         "--deploy-altitude": s.float_text(1.0, 5000.0),
         "--deploy-angle-deg": s.float_text(-90.0, 90.0),
+        "--headwind": HEADWIND,
         "--reefing": st.sampled_from(
             [str(EXAMPLES / "inflation" / "mc4-slider.toml"), "missing.toml", ""]
         ),

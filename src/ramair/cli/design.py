@@ -416,15 +416,78 @@ def section_cmd(
 @command(app, "system")
 def system_cmd(file: SystemFile, json_out: JsonFlag = False) -> None:
     """Check a system file and show its derived geometry (span, chord, D0, anhedral,
-    loading) and the section data the models will use."""
+    loading) and the section data the models will use, and where they came from."""
     from ramair.aero.summary import SystemSummary, system_summary
+    from ramair.quantities import whole
 
     system = load(file)
     summary = system_summary(system)
     if json_out:
         print_json(summary.to_dict())
         return
+    # 5229 kg, not 5229.000 kg: a whole number is shown as one
+    derived = {k: whole(v) for k, v in summary.derived.items()}
     show(
-        quantity_table(title(system.name, "System"), summary.derived, SystemSummary.QUANTITIES),
-        summary.source_note,
+        quantity_table(title(system.name, "System"), derived, SystemSummary.QUANTITIES),
+        section_source(system, file),
     )
+
+
+#: The keys of a system file's [canopy] that type the section data in, and their symbols.
+SECTION_KEYS = (("lift_slope_2d", "a0"), ("alpha_zero_lift_deg", "αZL"), ("cm0", "Cm0"))
+
+
+def section_source(system, file: Path) -> str:
+    """Where the canopy's aerodynamic data came from, in words: a measured table, the panel
+    method on a named section, or numbers typed in (or left at the §3.2 defaults)."""
+    canopy = system.canopy
+    if canopy.table:
+        from ramair.aero.table import CanopyTable
+
+        t = CanopyTable.read_csv(canopy.table)
+        return (
+            f"canopy data: measured, the table {Path(canopy.table).name} named in the system "
+            f"file ({t.alpha.size} angles of attack × {t.brake.size} brake deflections)"
+        )
+    if canopy.section is not None:
+        return "section data: computed by the panel method (§3.2): " + _section_words(
+            canopy.section
+        )
+    from ramair.files import load_toml
+
+    typed = load_toml(file).get("canopy", {})
+    values = {
+        "a0": f"a0 {canopy.lift_slope_2d:g} /rad",
+        "αZL": f"αZL {math.degrees(canopy.alpha_zero_lift):g}°",
+        "Cm0": "no Cm0" if canopy.cm0 is None else f"Cm0 {canopy.cm0:g}",
+    }
+    given = [values[s] for key, s in SECTION_KEYS if key in typed]
+    defaults = [values[s] for key, s in SECTION_KEYS[:2] if key not in typed]
+    words = "section data: " + (
+        f"given in the system file ({', '.join(given)})" if given else "none in the system file"
+    )
+    if defaults:
+        are = "is" if len(defaults) == 1 else "are"
+        words += f"; {' and '.join(defaults)} {are} the §3.2 defaults"
+    if canopy.cm0 is None:
+        words += "; no Cm0 (give canopy.cm0 for trim, brakes and the dynamics)"
+    return words
+
+
+def _section_words(spec) -> str:
+    """A canopy.section as a designer says it: 'Clark Y 18 %, open nose 0.14c, 200 panels'."""
+    from ramair.aero.airfoils import ALIASES, BUILTIN
+
+    key = ALIASES.get(spec.airfoil.lower(), spec.airfoil.lower())
+    if key in BUILTIN:
+        name = BUILTIN[key][1].split(",")[0]  # "Clark Y, 11.7 % thick (UIUC database)"
+    elif key.startswith("naca"):
+        name = "NACA " + key[-4:]
+    else:
+        name = Path(spec.airfoil).name  # a .dat file
+    parts = [name + (f" {100 * spec.thickness:.3g} %" if spec.thickness else " as drawn")]
+    parts.append("closed nose" if spec.inlet is None else f"open nose {spec.inlet:g}c")
+    if spec.cut_angle:
+        parts.append(f"inlet cut {math.degrees(spec.cut_angle):g}°")
+    parts.append(f"{spec.panels} panels")
+    return ", ".join(parts)

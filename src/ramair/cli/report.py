@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import Annotated
 
@@ -17,6 +18,7 @@ from ramair.cli.common import (
     check_altitude,
     check_outputs,
     command,
+    in_range,
     inputs_of,
     load,
     out,
@@ -57,7 +59,7 @@ def reproduce_cmd(
     if json_out:
         print_json(result.to_dict())
         return
-    misses = [c for c in result.claims if not c["within"]]
+    misses = sorted((c for c in result.claims if not c["within"]), key=section_order)
     table = Table(title=f"Outside their band: {len(misses)} of {len(result.claims)} claims")
     for col in ("§", "quantity", "reference", "ramair", "9-DOF", "unit"):
         table.add_column(col, justify="left" if col in ("§", "quantity", "unit") else "right")
@@ -81,11 +83,18 @@ def reproduce_cmd(
     )
 
 
+def section_order(claim: dict) -> tuple[int, ...]:
+    """A claim's place in the reference: by its § as numbers (4.4 before 4.5, 7.2 before
+    7.10), the claims of one § in the order they were listed (the sort is stable)."""
+    return tuple(int(part) for part in re.findall(r"\d+", claim["section"]))
+
+
 @command(
     app,
     "report",
     options={
         "altitude": "--altitude",
+        "headwind": "--headwind",
         "speed": "--deploy-speed",
         "angle_deg": "--deploy-angle-deg",
     },
@@ -99,6 +108,13 @@ def report_cmd(
         float,
         typer.Option(help="Altitude of the glide, trim and modes, m (ISA, -1000 to 30000)."),
     ] = 400.0,
+    headwind: Annotated[
+        float,
+        typer.Option(
+            help="Head wind of the trim and the brake sweep, m/s (-100 to 100): their glide "
+            "over the ground (Fig 36)."
+        ),
+    ] = 0.0,
     deploy_speed: Annotated[
         float | None,
         typer.Option(
@@ -130,11 +146,14 @@ def report_cmd(
     """A design report for a system: geometry, polars, drag, glide, trim, brakes, modes,
     turns, (given deployment conditions) opening loads and (given a mission) the PADS page —
     footprint, LAR, CARP and drift — as one self-contained HTML page."""
+    from ramair.cli.design import section_source
     from ramair.files import write_atomic
     from ramair.inflation import Deployment, load_reefing
     from ramair.report.design import Opening, design_report
+    from ramair.steady.trim import MAX_HEADWIND
 
     check_altitude(altitude)
+    in_range("--headwind", headwind, -MAX_HEADWIND, MAX_HEADWIND, " m/s")
     if (deploy_speed is None) != (deploy_altitude is None):
         raise InputError(
             "--deploy-speed", deploy_speed, "give --deploy-speed and --deploy-altitude together"
@@ -162,7 +181,15 @@ def report_cmd(
                 raise InputError("--deploy-altitude", exc.value, exc.allowed) from None
             raise
         opening = Opening(deployment, reefing=schedule)
-    write_atomic(output, design_report(system, altitude, opening, planned))
+    page = design_report(
+        system,
+        altitude,
+        opening,
+        planned,
+        headwind=headwind,
+        section_source=section_source(system, file),
+    )
+    write_atomic(output, page)
     out.print(Text(f"report: {output}"))
 
 
