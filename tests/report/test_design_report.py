@@ -282,3 +282,36 @@ def test_the_report_is_screenshotted(report_file, tmp_path):
     text = report_file.read_text(encoding="utf-8")
     for key in SECTIONS:
         assert f'<section id="{key}">' in text
+
+
+def test_the_polars_mark_the_stall_and_the_largest_unstalled_lift_to_drag():
+    """Every polar curve is solid up to the canopy's stall and dashed beyond it; the
+    largest L/D marked is the largest within the unstalled range, and the larger value of
+    the stalled polar is named as beyond the stall."""
+    from ramair.aero.table import system_aero
+    from ramair.report.design import polar_figure
+    from ramair.report.plots import plt
+    from ramair.system import load_system
+
+    system = load_system(example("standard-300m2"))
+    stall = np.degrees(float(system_aero(system).stall_angle(0.0)))
+    fig = polar_figure(system)
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            x = np.asarray(line.get_xdata(), dtype=float)
+            if line.get_linestyle() == "-" and x.size > 2:
+                assert x.max() <= stall + 1e-9
+            if line.get_linestyle() == "--":
+                assert x.min() >= stall - 1e-9
+    ax2 = fig.axes[1]
+    best = next(line for line in ax2.get_lines() if "unstalled" in line.get_label())
+    assert best.get_xdata()[0] <= stall
+    curve = [ln for ln in ax2.get_lines() if ln.get_linestyle() in ("-", "--")]
+    unstalled = max(
+        max(y for x, y in zip(ln.get_xdata(), ln.get_ydata(), strict=True) if x <= stall)
+        for ln in curve
+        if ln.get_linestyle() == "-"
+    )
+    assert best.get_ydata()[0] == pytest.approx(unstalled, rel=1e-12)
+    assert any("beyond the stall" in ln.get_label() for ln in ax2.get_lines())
+    plt.close(fig)

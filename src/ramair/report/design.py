@@ -210,23 +210,44 @@ def _capital(text: str) -> str:
 
 
 def _polars(system: System) -> str:
-    aero = system_aero(system)
-    a = np.radians(np.linspace(-6.0, 16.0, 89))
-    p = polar(aero, a)
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
-    ax1.plot(np.degrees(a), p.CL, label="$C_L$")
-    ax1.plot(np.degrees(a), p.CD, label="$C_D$")
-    ax1.set_xlabel("angle of attack α (deg)")
-    ax1.set_ylabel("coefficient")
-    ax2.plot(np.degrees(a), p.L_D, color="C2")
-    ax2.set_xlabel("angle of attack α (deg)")
-    ax2.set_ylabel("L/D")
-    for ax in (ax1, ax2):
-        ax.grid(True, alpha=0.3)
-    ax1.legend(fontsize=8)
+    fig = polar_figure(system)
     return _section(
         "polars", "Polars (§3–4)", [H.embedded_figure(fig, "System lift, drag and L/D")]
     )
+
+
+def polar_figure(system: System):
+    """C_L, C_D and L/D against α, dashed beyond the canopy's stall (eqs (1)–(7) hold
+    before it only); the largest L/D marked within the unstalled range, and the larger
+    one a stalled polar would promise named as beyond the stall."""
+    aero = system_aero(system)
+    a = np.radians(np.linspace(-6.0, 16.0, 89))
+    p = polar(aero, a)
+    stall = float(aero.stall_angle(0.0))
+    margin = a - stall
+    deg = np.degrees(a)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
+    plots.plot_stall(ax1, deg, p.CL, margin, label="$C_L$")
+    plots.plot_stall(ax1, deg, p.CD, margin, label="$C_D$")
+    plots.plot_stall(ax2, deg, p.L_D, margin, label="L/D", color="C2")
+    ok = a <= stall
+    i = int(np.argmax(np.where(ok, p.L_D, -np.inf)))
+    ax2.plot(deg[i], p.L_D[i], "o", color="C2", label=f"largest L/D {p.L_D[i]:.2f}, unstalled")
+    beyond = int(np.argmax(p.L_D))
+    if not ok[beyond] and p.L_D[beyond] > p.L_D[i]:
+        ax2.plot(
+            deg[beyond], p.L_D[beyond], "o", mfc="none", color="C2",
+            label=f"{p.L_D[beyond]:.2f} beyond the stall (the model does not hold)",
+        )  # fmt: skip
+    for ax in (ax1, ax2):
+        ax.axvline(np.degrees(stall), color="0.4", ls=":", lw=1)
+        ax.set_xlabel("angle of attack α (deg)")
+        ax.grid(True, alpha=0.3)
+    ax1.set_ylabel("coefficient")
+    ax2.set_ylabel("L/D")
+    ax1.legend(fontsize=8, title=f"stall at α {np.degrees(stall):.1f}° (dotted); dashed beyond")
+    ax2.legend(fontsize=8)
+    return fig
 
 
 def _drag(system: System) -> str:
