@@ -59,26 +59,41 @@ def reproduce_cmd(
     if json_out:
         print_json(result.to_dict())
         return
+    from ramair.report.claims import KINDS, tally
+    from ramair.report.reproduce import to_stated
+
     misses = sorted((c for c in result.claims if not c["within"]), key=section_order)
-    table = Table(title=f"Outside their band: {len(misses)} of {len(result.claims)} claims")
-    for col in ("§", "quantity", "reference", "ramair", "9-DOF", "unit"):
-        table.add_column(col, justify="left" if col in ("§", "quantity", "unit") else "right")
+    within, of = result.predictions
+    table = Table(
+        title=f"Outside their band: {of - within} of {of} predictions, "
+        f"{len(misses) - (of - within)} other claims"
+    )
+    for col in ("§", "quantity", "kind", "reference", "ramair", "9-DOF", "unit"):
+        table.add_column(
+            col, justify="left" if col in ("§", "quantity", "kind", "unit") else "right"
+        )
     for c in misses:
         other = c.get("ramair_9dof")
+        mark = f" ({c['mark']})" if c.get("mark") else ""
         table.add_row(
             Text(c["section"]),
             Text(c["quantity"]),
-            f"{c['reference']:.4g}",
-            f"{c['ramair']:.4g}",
-            "" if other is None else f"{other:.4g}" + ("" if c["within_9dof"] else " ✗"),
+            Text(c["kind"]),
+            Text(c["stated"]),
+            to_stated(c["ramair"], c["stated"]) + mark,
+            ""
+            if other is None
+            else to_stated(other, c["stated"]) + ("" if c["within_9dof"] else " ✗"),
             Text(c["unit"]),
         )
     flown = [c for c in result.claims if c.get("within_9dof") is not None]
+    kinds = tally(result.claims)
+    others = ", ".join(f"{kinds[k][0]} of {kinds[k][1]} {k}" for k in KINDS if k != "predicted")
     show(
         table,
-        f"{result.within} of {len(result.claims)} claims within their band; of the "
-        f"{len(flown)} flown in the dynamics, {sum(c['within'] for c in flown)} with the 6-DOF "
-        f"and {sum(c['within_9dof'] for c in flown)} with the 9-DOF (✗: outside); "
+        f"{within} of {of} predictions within their band ({others} apart); of the "
+        f"{len(flown)} claims flown in the dynamics, {sum(c['within'] for c in flown)} with "
+        f"the 6-DOF and {sum(c['within_9dof'] for c in flown)} with the 9-DOF (✗: outside); "
         f"{len(result.figures)} figures; {result.seconds:.0f} s. Open {result.index}",
     )
 

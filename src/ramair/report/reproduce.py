@@ -73,7 +73,7 @@ def _fmt(x: float) -> str:
 MODEL, BESIDE = "6dof", "9dof"
 
 
-def _to_stated(x: float, stated: str) -> str:
+def to_stated(x: float, stated: str) -> str:
     """`x` to one digit finer than the reference is stated ("3.8" → 3.84), so that the
     band, ramair's value and the difference read in one format."""
     digit = last_digit(stated)
@@ -86,7 +86,7 @@ def _to_stated(x: float, stated: str) -> str:
 def _value(c: dict, key: str = "ramair") -> str:
     """ramair's value, marked where the model says it is out of its range."""
     mark = f" ({c['mark']})" if c.get("mark") and key == "ramair" else ""
-    return _to_stated(c[key], c["stated"]) + mark
+    return to_stated(c[key], c["stated"]) + mark
 
 
 def _claims_html(claims: list[dict]) -> str:
@@ -107,9 +107,9 @@ def _claims_html(claims: list[dict]) -> str:
                 c["quantity"],
                 c["kind"],
                 c["stated"],
-                f"{_to_stated(lo, c['stated'])}\u00a0–\u00a0{_to_stated(hi, c['stated'])}",
+                f"{to_stated(lo, c['stated'])}\u00a0–\u00a0{to_stated(hi, c['stated'])}",
                 _value(c),
-                _to_stated(c["difference"], c["stated"]),
+                to_stated(c["difference"], c["stated"]),
                 c["unit"],
                 "yes" if c["within"] else "no",
                 beside,
