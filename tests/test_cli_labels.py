@@ -10,7 +10,6 @@ import pytest
 
 from ramair.aero.parachute import ParachuteAero
 from ramair.aero.table import CanopyTable
-from ramair.cli.report import section_order
 from ramair.system import load_system
 from tests.conftest import example, run_cli
 
@@ -110,12 +109,3 @@ def test_system_names_a_measured_table_and_its_grid(tmp_path):
         "canopy data: measured, the table wing.csv named in the system file "
         f"({a.size} angles of attack × {d.size} brake deflections)"
     ) in words(result.stdout)
-
-
-def test_reproduce_lists_its_misses_in_the_order_of_the_reference():
-    claims = [
-        {"section": s, "n": k} for k, s in enumerate(["4.5", "4.4", "7.10", "5", "7.2", "4.5"])
-    ]
-    ordered = sorted(claims, key=section_order)
-    assert [c["section"] for c in ordered] == ["4.4", "4.5", "4.5", "5", "7.2", "7.10"]
-    assert [c["n"] for c in ordered if c["section"] == "4.5"] == [0, 5]  # stable within a §

@@ -82,3 +82,14 @@ def screenshot(page_path: Path, png: Path, width: int = 1300) -> tuple[int, int]
         finally:
             browser.close()
     return int(size[0]), int(size[1])
+
+
+def inked(png: Path, rows: int = 900) -> float:
+    """The share of the first `rows` pixel rows of a screenshot that is ink (darker than
+    light grey): a page that drew nothing, or only its background, is near 0."""
+    from PIL import Image
+
+    image = Image.open(png).convert("L")
+    top = image.crop((0, 0, image.width, min(rows, image.height)))
+    dark = sum(count for level, count in enumerate(top.histogram()) if level < 200)
+    return dark / (top.width * top.height)

@@ -27,6 +27,7 @@ def test_every_row_is_a_good_claim():
     owed (every input, fit and derived value; every band of its own; every prediction's
     band over ±15 %, or over ±1° on an angle under 5°), the parameter of every fit."""
     assert len(CLAIMS) >= 135
+    assert math.isinf(BY_NAME["flare: w rises again to (> 4.0)"].band[1])  # one-sided
     assert len(BY_NAME) == len(CLAIMS)  # one row a statement
     for c in CLAIMS:
         assert check(c) == [], (c.quantity, check(c))
@@ -128,21 +129,20 @@ def test_a_bad_row_is_named():
 
 
 def test_the_reference_disagrees_with_itself(models):
-    """The four inconsistencies, with ramair's evidence computed: one system has one trim;
-    static trim does not depend on the mass (the 1808 and 5229 kg trims the same to 10⁻⁹
-    rad); Lanchester's period at the unbraked speeds is within 4 % of the 6.5 and 10.8 s
-    quoted at full brakes, and at the full-brake speeds 25 % or more below them."""
-    from ramair.report.claims import lanchester_period
-    from ramair.report.claims.compute import _glide, _trim
+    """The four places, with ramair's evidence computed: one system has one trim; static
+    trim does not depend on the mass (the 1808 and 5229 kg trims the same to 10⁻⁹ rad);
+    and one the issue suspected and ramair's evidence clears — Lanchester's period at the
+    unbraked speeds is within 4 % of the 6.5 and 10.8 s quoted at full brakes, but
+    ramair's own full-brake phugoids are within 10 % of them too."""
+    from ramair.report.claims.compute import glide_of, lanchester_period, modes_of, trim_of
 
     found = inconsistencies(models)
-    assert len(found) == 4 and all(f["evidence"] for f in found)
-    a, b = _trim(models, "standard-300m2"), _trim(models, "standard-300m2-1808kg")
+    assert len(found) == 4 and all(f["evidence"] and f["verdict"] for f in found)
+    assert [f["verdict"] == "inconsistent" for f in found] == [True, True, True, False]
+    a, b = trim_of(models, "standard-300m2"), trim_of(models, "standard-300m2-1808kg")
     assert a.alpha == pytest.approx(b.alpha, abs=1e-9)
     assert a.theta == pytest.approx(b.theta, abs=1e-9)
     for name, quoted in (("small-36m2", 6.5), ("standard-300m2", 10.8)):
-        unbraked = lanchester_period(_glide(models, name).V)
-        t = _trim(models, name, 90.0)
-        braked = lanchester_period(math.hypot(t.u, t.w))
-        assert unbraked == pytest.approx(quoted, rel=0.04)
-        assert braked < 0.75 * quoted
+        assert lanchester_period(glide_of(models, name).V) == pytest.approx(quoted, rel=0.04)
+        full = modes_of(models, name, 90.0).named("phugoid").period_s
+        assert full == pytest.approx(quoted, rel=0.10)

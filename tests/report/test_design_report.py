@@ -15,7 +15,7 @@ from ramair.report.design import SECTIONS, _distinct_curves, _reason
 from ramair.steady.trim import brake_sweep
 from ramair.system import load_system
 from tests.conftest import EXAMPLES, example
-from tests.report.browser import chromium, render, screenshot
+from tests.report.browser import chromium, inked, render, screenshot
 from tests.test_cli import ramair
 
 FLOWN = EXAMPLES / "missions" / "standard-25000ft-flown.toml"
@@ -279,6 +279,9 @@ def test_the_report_is_screenshotted(report_file, tmp_path):
     width, height = screenshot(report_file, png)
     assert width <= 1300 and height > 5_000
     assert png.stat().st_size > 100_000
+    # the first screen holds text and tables, not a blank page (measured 2.9 % ink on the
+    # report, 5.7 % on the reproduction; a blank page has none)
+    assert 0.01 < inked(png) < 0.5
     text = report_file.read_text(encoding="utf-8")
     for key in SECTIONS:
         assert f'<section id="{key}">' in text

@@ -9,7 +9,7 @@ import pytest
 
 from ramair.report.claims import CLAIMS, TOLERANCES
 from ramair.report.figures import DIAGRAMS, FIGURES
-from tests.report.browser import chromium, render, screenshot
+from tests.report.browser import chromium, inked, render, screenshot
 from tests.test_cli import ramair
 
 #: The figures the issue names: 4–22, 27–52, 56–57, less the drawings among them.
@@ -38,7 +38,8 @@ def test_every_claim_has_a_computed_ramair_value(reproduction):
     assert len(claims) == len(CLAIMS) >= 135
     for c in claims:
         assert math.isfinite(c["ramair"]), c
-        assert c["within"] == (c["band"][0] <= c["ramair"] <= c["band"][1])
+        low, high = c["band"]  # a one-sided band has no upper end (None)
+        assert c["within"] == (low <= c["ramair"] <= (math.inf if high is None else high))
     sections = {c["section"].split(".")[0] for c in claims}
     assert sections == {"3", "4", "5", "6", "7", "8", "9"}
     assert (out / "claims.csv").read_text().count("\n") == len(claims) + 1
@@ -101,6 +102,9 @@ def test_the_reproduction_page_is_screenshotted(reproduction, tmp_path):
     assert width <= 1300
     assert height > 10_000
     assert png.stat().st_size > 100_000
+    # the first screen holds text and tables, not a blank page (measured 2.9 % ink on the
+    # report, 5.7 % on the reproduction; a blank page has none)
+    assert 0.01 < inked(png) < 0.5
     page = (out / "index.html").read_text(encoding="utf-8")
     for part in ("Model tolerances", "Where the reference disagrees with itself", "Figures"):
         assert f"<h2>{part}" in page

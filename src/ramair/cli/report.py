@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 from typing import Annotated
 
@@ -60,9 +59,9 @@ def reproduce_cmd(
         print_json(result.to_dict())
         return
     from ramair.report.claims import KINDS, tally
-    from ramair.report.reproduce import to_stated
+    from ramair.report.reproduce import half, to_stated
 
-    misses = sorted((c for c in result.claims if not c["within"]), key=section_order)
+    misses = [c for c in result.claims if not c["within"]]  # in the order of the sections
     within, of = result.predictions
     table = Table(
         title=f"Outside their band: {of - within} of {of} predictions, "
@@ -80,28 +79,24 @@ def reproduce_cmd(
             Text(c["quantity"]),
             Text(c["kind"]),
             Text(c["stated"]),
-            to_stated(c["ramair"], c["stated"]) + mark,
+            to_stated(c["ramair"], c["stated"], half(c)) + mark,
             ""
             if other is None
-            else to_stated(other, c["stated"]) + ("" if c["within_9dof"] else " ✗"),
+            else to_stated(other, c["stated"], half(c)) + ("" if c["within_9dof"] else " ✗"),
             Text(c["unit"]),
         )
-    flown = [c for c in result.claims if c.get("within_9dof") is not None]
+    flown = [
+        c for c in result.claims if c.get("within_9dof") is not None and c["kind"] == "predicted"
+    ]
     kinds = tally(result.claims)
     others = ", ".join(f"{kinds[k][0]} of {kinds[k][1]} {k}" for k in KINDS if k != "predicted")
     show(
         table,
         f"{within} of {of} predictions within their band ({others} apart); of the "
-        f"{len(flown)} claims flown in the dynamics, {sum(c['within'] for c in flown)} with "
+        f"{len(flown)} predictions flown in the dynamics, {sum(c['within'] for c in flown)} with "
         f"the 6-DOF and {sum(c['within_9dof'] for c in flown)} with the 9-DOF (✗: outside); "
         f"{len(result.figures)} figures; {result.seconds:.0f} s. Open {result.index}",
     )
-
-
-def section_order(claim: dict) -> tuple[int, ...]:
-    """A claim's place in the reference: by its § as numbers (4.4 before 4.5, 7.2 before
-    7.10), the claims of one § in the order they were listed (the sort is stable)."""
-    return tuple(int(part) for part in re.findall(r"\d+", claim["section"]))
 
 
 @command(

@@ -94,7 +94,10 @@ class Mode:
             halving = "—"
         return {
             **self.to_dict(),
-            "eigenvalue_text": f"{lam.real:.3f} ± {abs(lam.imag):.3f}i",
+            # a real (non-oscillating) mode is one number, not σ ± 0i
+            "eigenvalue_text": (
+                f"{lam.real:.3f}" if lam.imag == 0.0 else f"{lam.real:.3f} ± {abs(lam.imag):.3f}i"
+            ),
             "halving_text": halving,
         }
 

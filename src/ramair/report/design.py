@@ -314,7 +314,12 @@ def _trim(system: System, altitude: float, headwind: float) -> str:
         curves = moment_curves(system, rig)
     except RamairError as e:  # no pitching moment (no canopy.cm0): the rest still reads
         return _section("trim", title, [_note(f"No pitching moment curves: {_reason(e)}.")])
-    parts = [H.embedded_figure(plots.moment_curves_figure(curves), "C_M against α (eq 16)")]
+    parts = [
+        H.embedded_figure(
+            plots.moment_curves_figure(curves),
+            "the system's pitching moment about c/4 against α (eq 16)",
+        )
+    ]
     try:
         t = trim(system, 0.0, altitude, headwind)
     except RamairError as e:

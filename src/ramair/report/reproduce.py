@@ -18,7 +18,6 @@ from ramair.report.claims import (
     KINDS,
     TOLERANCES,
     judge_all,
-    lanchester_period,
     last_digit,
     tally,
 )
@@ -63,36 +62,45 @@ class Reproduction:
         }
 
 
-def _fmt(x: float) -> str:
-    if x == 0:
-        return "0"
-    return f"{x:,.0f}" if abs(x) >= 1000 else f"{x:.4g}"
-
-
 #: The dynamics model the claims are judged in, and the one flown beside it for §7.
 MODEL, BESIDE = "6dof", "9dof"
 
 
-def to_stated(x: float, stated: str) -> str:
-    """`x` to one digit finer than the reference is stated ("3.8" → 3.84), so that the
-    band, ramair's value and the difference read in one format."""
+def to_stated(x: float, stated: str, half: float | None = None) -> str:
+    """`x` to one digit finer than the reference is stated ("3.8" → 3.84), or finer still
+    where the band is narrower (`half`, its half width, to two digits), so that the band,
+    ramair's value and the difference read in one format and a value on a band's edge
+    shows which side it is on; thousands with their separator."""
     digit = last_digit(stated)
-    if digit >= 1000:
-        return f"{x:,.0f}"
-    decimals = max(0, -math.floor(math.log10(digit) + 1e-9)) + 1
-    return f"{x:.{decimals}f}"
+    decimals = 0 if digit >= 1000 else max(0, -math.floor(math.log10(digit) + 1e-9)) + 1
+    if half is not None and 0.0 < half < math.inf:
+        decimals = max(decimals, -math.floor(math.log10(half) + 1e-9) + 1)
+    return f"{x:,.{decimals}f}"
+
+
+def half(c: dict) -> float:
+    """A claim's band's half width (inf for a one-sided band)."""
+    lo, hi = c["band"]
+    return math.inf if hi is None else 0.5 * (hi - lo)
+
+
+def _band(c: dict) -> str:
+    lo, hi = c["band"]
+    if hi is None:
+        return f"≥\u00a0{to_stated(lo, c['stated'])}"
+    width = half(c)
+    return f"{to_stated(lo, c['stated'], width)}\u00a0–\u00a0{to_stated(hi, c['stated'], width)}"
 
 
 def _value(c: dict, key: str = "ramair") -> str:
     """ramair's value, marked where the model says it is out of its range."""
     mark = f" ({c['mark']})" if c.get("mark") and key == "ramair" else ""
-    return to_stated(c[key], c["stated"]) + mark
+    return to_stated(c[key], c["stated"], half(c)) + mark
 
 
 def _claims_html(claims: list[dict]) -> str:
     rows, classes = [], []
     for c in claims:
-        lo, hi = c["band"]
         other = c.get(f"ramair_{BESIDE}")
         if other is None:
             beside = ""
@@ -106,10 +114,10 @@ def _claims_html(claims: list[dict]) -> str:
                 c["section"],
                 c["quantity"],
                 c["kind"],
-                c["stated"],
-                f"{to_stated(lo, c['stated'])}\u00a0–\u00a0{to_stated(hi, c['stated'])}",
+                to_stated(c["reference"], c["stated"]) if c["reference"] >= 1000 else c["stated"],
+                _band(c),
                 _value(c),
-                to_stated(c["difference"], c["stated"]),
+                to_stated(c["difference"], c["stated"], half(c)),
                 c["unit"],
                 "yes" if c["within"] else "no",
                 beside,
@@ -136,13 +144,16 @@ def _claims_html(claims: list[dict]) -> str:
 
 
 def inconsistencies(m: Models) -> list[dict]:
-    """Places where the reference disagrees with itself, each with ramair's evidence."""
-    from ramair.report.claims.compute import _glide, _trim
+    """Places where the reference may disagree with itself, each with ramair's evidence and
+    its verdict on them."""
+    from ramair.report.claims.compute import glide_of, lanchester_period, modes_of, trim_of
 
-    std, heavy = _trim(m, "standard-300m2"), _trim(m, "standard-300m2-1808kg")
-    small_v, std_v = _glide(m, "small-36m2").V, _glide(m, "standard-300m2").V
-    full = {name: _trim(m, name, 90.0) for name in ("small-36m2", "standard-300m2")}
-    full_v = {k: math.hypot(t.u, t.w) for k, t in full.items()}
+    std, heavy = trim_of(m, "standard-300m2"), trim_of(m, "standard-300m2-1808kg")
+    small_v, std_v = glide_of(m, "small-36m2").V, glide_of(m, "standard-300m2").V
+    phugoid = {
+        name: modes_of(m, name, 90.0).named("phugoid").period_s
+        for name in ("small-36m2", "standard-300m2")
+    }
     deg = math.degrees
     return [
         {
@@ -150,6 +161,7 @@ def inconsistencies(m: Models) -> list[dict]:
             "what": "the standard system's trim α is 2.8° in §6.1 and 2.9° in §7.3, for the "
             "same system at the same brakes",
             "evidence": f"one system has one trim: ramair's is α {deg(std.alpha):.2f}°",
+            "verdict": "inconsistent",
         },
         {
             "where": "§7.3",
@@ -158,6 +170,7 @@ def inconsistencies(m: Models) -> list[dict]:
             "does not depend on the mass",
             "evidence": f"ramair's trims of the two: α {deg(heavy.alpha):.3f}° and "
             f"{deg(std.alpha):.3f}°, θ {deg(heavy.theta):.3f}° and {deg(std.theta):.3f}°",
+            "verdict": "inconsistent",
         },
         {
             "where": "§8.2",
@@ -165,16 +178,18 @@ def inconsistencies(m: Models) -> list[dict]:
             "the pitching moment coefficient; the drag is Figure 25",
             "evidence": "the reference's own captions (Figs 24–26: C_L, C_D, C_m of the A = 2.5 "
             "wing without lines)",
+            "verdict": "inconsistent",
         },
         {
             "where": "§7.2–7.3",
-            "what": "the phugoid periods after the flare, at full brakes, 6.5 s and 10.8 s, are "
-            "Lanchester's T = π√2·V/g at the unbraked glide speeds, not the full-brake ones",
-            "evidence": f"T at the unbraked V {small_v:.1f} and {std_v:.1f} m/s: "
-            f"{lanchester_period(small_v):.2f} and {lanchester_period(std_v):.2f} s; at the "
-            f"full-brake V {full_v['small-36m2']:.1f} and {full_v['standard-300m2']:.1f} m/s: "
-            f"{lanchester_period(full_v['small-36m2']):.2f} and "
-            f"{lanchester_period(full_v['standard-300m2']):.2f} s",
+            "what": "the phugoid periods after the flare, at full brakes, 6.5 s and 10.8 s, "
+            "look like Lanchester's T = π√2·V/g at the unbraked glide speeds",
+            "evidence": f"Lanchester at the unbraked V {small_v:.1f} and {std_v:.1f} m/s gives "
+            f"{lanchester_period(small_v):.2f} and {lanchester_period(std_v):.2f} s; but "
+            f"ramair's own modes at full brakes give {phugoid['small-36m2']:.2f} and "
+            f"{phugoid['standard-300m2']:.2f} s, as the text says: Lanchester's point mass is "
+            "not the test of a pendulum system",
+            "verdict": "not shown: the full model agrees with the text",
         },
     ]
 
@@ -249,7 +264,7 @@ def reproduce(out: str | Path, examples: str | Path = EXAMPLES) -> Reproduction:
     write_atomic(out / "claims.json", json.dumps(claims, indent=2))
     kinds = tally(claims)
     within, of = kinds["predicted"]
-    flown = [c for c in claims if c[f"within_{BESIDE}"] is not None]
+    flown = [c for c in claims if c[f"within_{BESIDE}"] is not None and c["kind"] == "predicted"]
     flown_6 = sum(c["within"] for c in flown)
     flown_9 = sum(c[f"within_{BESIDE}"] for c in flown)
     found = inconsistencies(models)
@@ -279,7 +294,8 @@ def reproduce(out: str | Path, examples: str | Path = EXAMPLES) -> Reproduction:
         "half its last stated digit plus the model tolerance of its quantity type (below); "
         "a band of its own, for a statement that is not a number, says why. A value "
         "computed past the stall is marked so.</p>"
-        f"<p>The {len(flown)} flown in the dynamics (§7 and the flown turn of §8.2) are "
+        f"<p>The {len(flown)} predictions flown in the dynamics (§7 and the flown turn of "
+        "§8.2) are "
         f"judged in the rigid 6-DOF and, beside it, in the two-body 9-DOF (canopy and "
         f"payload joined at the riser confluence, the system files' [joint] defaults): "
         f"{flown_6} within with the 6-DOF, {flown_9} with the 9-DOF.</p>",
@@ -288,9 +304,9 @@ def reproduce(out: str | Path, examples: str | Path = EXAMPLES) -> Reproduction:
         _tolerances_html(),
         "<h2>Where the reference disagrees with itself</h2>",
         H.table(
-            ("§", "what", "ramair's evidence"),
-            [(f["where"], f["what"], f["evidence"]) for f in found],
-            text_columns=(0, 1, 2),
+            ("§", "what", "ramair's evidence", "verdict"),
+            [(f["where"], f["what"], f["evidence"], f["verdict"]) for f in found],
+            text_columns=(0, 1, 2, 3),
         ),
         f"<h2>Figures</h2><p>{len(files)} figures computed.</p>",
         f'<div class="gallery">{gallery}</div>',

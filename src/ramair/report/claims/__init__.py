@@ -163,7 +163,8 @@ class Claim:
             "quantity": self.quantity,
             "reference": self.reference,
             "stated": self.stated,
-            "band": [low, high],
+            # a one-sided statement ("> 4.0") has no upper end: None in the JSON
+            "band": [low, None if math.isinf(high) else high],
             "unit": self.unit,
             "kind": self.kind,
             "reason": self.why,
@@ -208,7 +209,7 @@ def check(claim: Claim) -> list[str]:
         problems.append("a fitted claim names the parameter fitted")
     if claim.given_band is not None and not claim.reason:
         problems.append("a band of its own needs its reason")
-    if claim.kind == "predicted" and not claim.reason and claim.type in TOLERANCES:
+    if not claim.reason and claim.type in TOLERANCES:  # a wide band owes its reason
         low, high = claim.band
         half = max(claim.reference - low, high - claim.reference)
         ref = abs(claim.reference)
@@ -223,10 +224,30 @@ def check(claim: Claim) -> list[str]:
 CLAIMS: tuple[Claim, ...] = load()
 
 
+#: The quantities read off a flown run or the modes: they depend on the dynamics model.
+FLOWN = frozenset(
+    {
+        "key_figure",
+        "key_figure_difference",
+        "response_ratio",
+        "response_ratio_difference",
+        "start_lift_to_drag",
+        "after",
+        "at_largest_theta",
+        "w_rises_to",
+        "w_at_smallest_u",
+        "largest_theta_after_smallest_w",
+        "time_to_largest_theta_ratio",
+        "phugoid_period",
+        "least_damped_pitch_period",
+    }
+)
+
+
 def dynamic(claim: Claim) -> bool:
-    """Whether a claim may be flown in the dynamics (§7, and the turn flown in §8.2): the
-    claims `ramair reproduce` also judges with the other model."""
-    return claim.section.startswith("7") or "flown" in claim.quantity
+    """Whether a claim is flown in the dynamics (a run's or the modes' quantity): the claims
+    `ramair reproduce` also judges with the other model."""
+    return claim.compute in FLOWN
 
 
 def judge_all(m, beside=None) -> list[dict]:
@@ -257,8 +278,3 @@ def tally(claims: list[dict]) -> dict[str, tuple[int, int]]:
         )
         for kind in KINDS
     }
-
-
-def lanchester_period(speed: float) -> float:
-    """The phugoid's period by Lanchester, T = π√2·V/g (s), at the glide speed V (m/s)."""
-    return math.pi * math.sqrt(2.0) * speed / 9.80665

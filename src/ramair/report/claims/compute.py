@@ -148,14 +148,15 @@ def best_line_length(m, system: str, aspect: float):
 # ---- §5 glide ----------------------------------------------------------------------------
 
 
-def _glide(m, system: str):
+def glide_of(m, system: str):
+    """§5's glide of an example system at CL 0.5, 400 m (computed once)."""
     return _cached(m, f"glide:{system}", lambda: glide(m.system(system), CL=0.5, altitude=ALTITUDE))
 
 
 @quantity
 def glide_at_cl_half(m, system: str, field: str):
     """§5's glide at CL 0.5, 400 m: L_D, V."""
-    return _field(_glide(m, system), field)
+    return _field(glide_of(m, system), field)
 
 
 @quantity
@@ -169,7 +170,8 @@ def slowest_speed(m, low: float, high: float):
 # ---- §6 trim and brakes ------------------------------------------------------------------
 
 
-def _trim(m, system: str, brake_deg: float = 0.0, changes: dict | None = None):
+def trim_of(m, system: str, brake_deg: float = 0.0, changes: dict | None = None):
+    """§6's static trim of an example system at 400 m (computed once)."""
     key = f"trim:{system}:{brake_deg}:{sorted((changes or {}).items())}"
 
     def make():
@@ -185,7 +187,7 @@ def _marked(result, value: float):
 @quantity
 def trimmed(m, system: str, field: str, brake_deg: float = 0.0, changes: dict | None = None):
     """§6's static trim at 400 m: alpha_deg, theta_deg, gamma_deg, CL, CD, CT, L_D, u, w."""
-    t = _trim(m, system, brake_deg, changes)
+    t = trim_of(m, system, brake_deg, changes)
     return _marked(t, _field(t, field))
 
 
@@ -211,7 +213,7 @@ def rigged_for_cl(m, system: str, cl: float, field: str, changes: dict | None = 
 def brake_drag_slope(m, system: str, brake_deg: float):
     """dC_D/dδ at the trim's α: the C_D at `brake_deg` less the unbraked, per radian."""
     aero = ParachuteAero.from_system(m.system(system))
-    alpha, brake = _trim(m, system).alpha, math.radians(brake_deg)
+    alpha, brake = trim_of(m, system).alpha, math.radians(brake_deg)
     return float((aero.coefficients(alpha, brake).CD - aero.coefficients(alpha, 0.0).CD) / brake)
 
 
@@ -315,7 +317,8 @@ def time_to_largest_theta_ratio(m, run: str, other: str):
     return time(run) / time(other)
 
 
-def _modes(m, system: str, brake_deg: float):
+def modes_of(m, system: str, brake_deg: float):
+    """The modes of an example system's trim at 400 m in the context's model."""
     return _cached(
         m,
         f"modes:{system}:{brake_deg}",
@@ -326,9 +329,9 @@ def _modes(m, system: str, brake_deg: float):
 @quantity
 def phugoid_period(m, system: str, brake_deg: float, over: str | None = None):
     """The phugoid's period (s); over another system's at the same brakes."""
-    period = _modes(m, system, brake_deg).named("phugoid").period_s
+    period = modes_of(m, system, brake_deg).named("phugoid").period_s
     if over is not None:
-        period /= _modes(m, over, brake_deg).named("phugoid").period_s
+        period /= modes_of(m, over, brake_deg).named("phugoid").period_s
     return period
 
 
@@ -337,7 +340,7 @@ def least_damped_pitch_period(m, system: str, brake_deg: float):
     """Period of the least-damped longitudinal oscillation (phugoid or pendulum)."""
     pitch = [
         md
-        for md in _modes(m, system, brake_deg).modes
+        for md in modes_of(m, system, brake_deg).modes
         if md.name in ("phugoid", "pendulum") and md.period_s
     ]
     return min(pitch, key=lambda md: md.damping_ratio).period_s
@@ -352,14 +355,14 @@ def mass_ratio(m, system: str):
 @quantity
 def pull_time_dimensionless(m, system: str, pull: float):
     """The pull's time (s) made dimensionless, t·V/√S (§7.3)."""
-    return _glide(m, system).V * pull / math.sqrt(m.system(system).canopy.area)
+    return glide_of(m, system).V * pull / math.sqrt(m.system(system).canopy.area)
 
 
 @quantity
 def pull_time_scaled(m, system: str, pull: float, to: str):
     """The pull time on `to` with the same dimensionless time (§7.3), s."""
     tau = pull_time_dimensionless(m, system, pull)
-    return tau * math.sqrt(m.system(to).canopy.area) / _glide(m, to).V
+    return tau * math.sqrt(m.system(to).canopy.area) / glide_of(m, to).V
 
 
 # ---- §8 turns ----------------------------------------------------------------------------
@@ -389,8 +392,8 @@ def turn_factor(m, system: str, deflection_deg: float):
 
 @quantity
 def spiral_rate(m, system: str, deflection_deg: float):
-    """§8.3's largest sustained rate, u·r = 4 m/s², at the turn's u (rad/s)."""
-    return SPIRAL_BOUNDARY / _turn(m, system, deflection_deg).u
+    """§8.3's largest sustained rate, u·r = 4 m/s², at the turn's u (deg/s)."""
+    return math.degrees(SPIRAL_BOUNDARY / _turn(m, system, deflection_deg).u)
 
 
 # ---- §9 opening --------------------------------------------------------------------------
@@ -408,3 +411,8 @@ def constant_speed_peak(m, system: str, speed: float, altitude: float):
 def ars_peak(m, stage: int):
     """ARS drop test 10 re-flown: the peak force of a reefing stage (lbf)."""
     return m.ars_opening.peaks[stage].force_N / LBF
+
+
+def lanchester_period(speed: float) -> float:
+    """The phugoid's period by Lanchester, T = π√2·V/g (s), at the glide speed V (m/s)."""
+    return math.pi * math.sqrt(2.0) * speed / 9.80665
