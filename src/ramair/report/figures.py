@@ -40,6 +40,17 @@ RUNS = (
     (49, "flare-long-lines"),
     (51, "slow-flare"),
 )
+#: What each run is, in the words of its figures' captions.
+RUN_TITLES = {
+    "flare-small": "the small system's flare",
+    "flare-standard-mass-ratio": "the standard system's flare, scaled on the mass ratio",
+    "flare-standard-wing-loading": "the flare at 1808 kg, 400 m",
+    "flare-standard-wing-loading-10km": "the flare at 1808 kg, 10,000 m",
+    "brake-release": "brakes applied and released",
+    "tail-gust": "a step tail gust",
+    "flare-long-lines": "the flare with R/b = 1.0",
+    "slow-flare": "a 5 s flare",
+}
 A_RANGE = (2.0, 2.5, 3.0, 3.5, 4.0)
 
 
@@ -379,7 +390,7 @@ FIGURES: tuple[tuple[int, str, Callable], ...] = (
     *(
         (
             n + k,
-            f"Response, {stem}: {'speeds' if k == 0 else 'angles and brakes'}",
+            f"Response to {RUN_TITLES[stem]}: {'speeds' if k == 0 else 'angles and brakes'}",
             _response(stem, "speeds" if k == 0 else "angles"),
         )
         for n, stem in RUNS
