@@ -46,9 +46,13 @@ def test_a_glide_before_the_stall_neither_warns_nor_says_stalled():
     assert row(result.stdout, "stalled (glide beyond the stall)")[1] == "no"
 
 
-def test_the_glide_json_is_still_the_result_alone():
+def test_the_glide_json_says_the_stall_as_trims_does():
+    import json
+
     result = run_cli("glide", STANDARD, "--cl", "0.9", "--json")
-    assert result.exit_code == 0 and '"stalled"' not in result.stdout
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["stalled"] is True and data["stall_alpha_deg"] == pytest.approx(7.21, abs=0.01)
 
 
 def test_system_shows_labels_with_units_and_whole_numbers_whole():

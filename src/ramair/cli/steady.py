@@ -32,7 +32,6 @@ from ramair.cli.common import (
     write_csv,
 )
 from ramair.errors import InputError
-from ramair.quantities import quantity
 
 #: Largest number of deflections in a brake sweep.
 MAX_BRAKE_STEPS = 1_000
@@ -116,28 +115,9 @@ def glide_cmd(
         return
     show(
         quantity_table(
-            title(system.name, f"Steady glide at {altitude:g} m"),
-            {**data, **_stall(system, result.alpha)},
-            (*GlideResult.QUANTITIES, *GLIDE_STALL),
+            title(system.name, f"Steady glide at {altitude:g} m"), data, GlideResult.QUANTITIES
         )
     )
-
-
-#: The rows a glide's table ends with, as a trim's does: where the stall is and whether the
-#: glide lies beyond it (the warning on stderr says so in words).
-GLIDE_STALL = (
-    quantity("stall_alpha_deg", "stall angle", "deg", 2),
-    quantity("stalled", "stalled (glide beyond the stall)"),
-)
-
-
-def _stall(system, alpha: float) -> dict:
-    """The stall angle (deg) of `system` with the brakes off, and whether `alpha` (rad) lies
-    beyond it: the test the glide's own warning makes."""
-    from ramair.aero.table import system_aero
-
-    stall = float(system_aero(system).stall_angle(0.0))
-    return {"stall_alpha_deg": math.degrees(stall), "stalled": bool(alpha > stall)}
 
 
 @command(app, "trim", options={**STEADY_OPTIONS, "rigging.angle_deg": "--rigging-deg"})

@@ -270,7 +270,7 @@ def _drag(system: System) -> str:
             _rows_table(records, DragBreakdown.COLUMNS, text_keys=("item",)),
             f"<p>{H.esc(f'L/D {b.L_D:.3f} at α {math.degrees(b.alpha):.2f}°.')}</p>",
             *(
-                _note(f"Not in the table: {r['item']}, CD {r['CD']:.1e} (below 0.0001).")
+                _note(f"Not in the table: {r['item']}, CD {r['CD']:.6f} (below 0.0001).")
                 for r in small
             ),
             H.embedded_figure(fig, "Where the drag comes from"),
@@ -281,7 +281,7 @@ def _drag(system: System) -> str:
 def _glide(system: System, altitude: float) -> str:
     hs = np.array([0.0, altitude, 3000.0, 6000.0])
     data = glide(system, CL=DESIGN_CL, altitude=hs).to_dict()
-    records = [{k: v[i] for k, v in data.items()} for i in range(hs.size)]
+    records = [{k: v[i] for k, v in data.items() if isinstance(v, list)} for i in range(hs.size)]
     shown = {q.key: q for q in GlideResult.QUANTITIES}
     columns = [ALTITUDE, *(shown[k] for k in ("V", "u", "w", "gamma_deg", "density"))]
     loading = np.linspace(1.0, 25.0, 49)
@@ -550,7 +550,7 @@ def design_report(
     words (default: what the system alone tells)."""
     _check_headwind(headwind)
     parts = [
-        f'<p class="note">System file: {H.esc(system.name or "unnamed")}. Computed by ramair from '
+        f'<p class="note">System: {H.esc(system.name or "unnamed")}. Computed by ramair from '
         "Lingard's methods (1995); see the README for how each model compares with the "
         "reference.</p>",
         _geometry(system, section_source),

@@ -69,6 +69,8 @@ class GlideResult:
     altitude: float | np.ndarray
     density: float | np.ndarray
     warnings: tuple[str, ...] = ()
+    #: The canopy's stall angle with the brakes off (rad; inf for a model without a stall).
+    stall_alpha: float = np.inf
 
     QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
         quantity("alpha_deg", "angle of attack α", "deg", 2),
@@ -81,7 +83,15 @@ class GlideResult:
         quantity("u", "horizontal speed u", "m/s", 2),
         quantity("w", "rate of descent w", "m/s", 2),
         quantity("density", "air density ρ", "kg/m³", 4),
+        quantity("stall_alpha_deg", "stall angle", "deg", 2),
+        quantity("stalled", "stalled (glide beyond the stall)"),
     )
+
+    @property
+    def stalled(self) -> bool | np.ndarray:
+        """Whether the glide lies beyond the stall, where eqs (1)–(7) do not hold."""
+        beyond = np.asarray(self.alpha) > self.stall_alpha
+        return bool(beyond) if beyond.ndim == 0 else beyond
 
     @property
     def L_D(self) -> float | np.ndarray:
@@ -102,8 +112,12 @@ class GlideResult:
             "w": self.w,
             "altitude": self.altitude,
             "density": self.density,
+            "stalled": self.stalled,
         }
-        return {k: np.asarray(v).tolist() for k, v in d.items()}
+        out = {k: np.asarray(v).tolist() for k, v in d.items()}
+        finite = np.isfinite(self.stall_alpha)
+        out["stall_alpha_deg"] = float(np.degrees(self.stall_alpha)) if finite else None
+        return out
 
 
 def steady_glide(
@@ -161,6 +175,7 @@ def steady_glide(
         altitude=_scalar(h),
         density=_scalar(rho),
         warnings=warnings,
+        stall_alpha=stall,
     )
 
 
