@@ -20,10 +20,10 @@ from ramair.report import plots
 from ramair.steady.design import DragBreakdown, drag_breakdown
 from ramair.steady.glide import DESIGN_CL, GlideResult, glide, wing_loading_chart
 from ramair.steady.trim import (
-    MAX_HEADWIND,
     BrakeSweep,
     TrimResult,
     brake_sweep,
+    check_headwind,
     moment_curves,
     trim,
 )
@@ -132,16 +132,6 @@ def _reason(exc: RamairError) -> str:
     text = exc.allowed if isinstance(exc, InputError) else str(exc)
     parts = [p for p in text.split(": ") if p.strip().lower() not in ("no turn", "no steady turn")]
     return ": ".join(parts).rstrip(". ") or text
-
-
-def _check_headwind(headwind: float) -> float:
-    if not (math.isfinite(headwind) and abs(headwind) <= MAX_HEADWIND):
-        raise InputError(
-            "headwind",
-            headwind,
-            f"must be a speed between -{MAX_HEADWIND:g} and {MAX_HEADWIND:g} m/s",
-        )
-    return headwind
 
 
 def _distinct_curves(fig) -> None:
@@ -548,7 +538,7 @@ def design_report(
     `ramair.mission.Plan`) fills the PADS section; headwind: m/s (±100), the trim's and the
     brake sweep's glide over the ground; section_source: where the section data came from, in
     words (default: what the system alone tells)."""
-    _check_headwind(headwind)
+    check_headwind(headwind)  # before any of the report is worked out
     parts = [
         f'<p class="note">System: {H.esc(system.name or "unnamed")}. Computed by ramair from '
         "Lingard's methods (1995); see the README for how each model compares with the "

@@ -300,12 +300,7 @@ def _trim(
     altitude: float,
     headwind: float,
 ) -> TrimResult:
-    if not (np.isfinite(headwind) and abs(headwind) <= MAX_HEADWIND):
-        raise InputError(
-            "headwind",
-            headwind,
-            f"must be a speed between -{MAX_HEADWIND:g} and {MAX_HEADWIND:g} m/s",
-        )
+    check_headwind(headwind)
     _check_brake(system, brake)
     grid = np.arange(TRIM_SEARCH[0], TRIM_SEARCH[1] + TRIM_STEP / 2, TRIM_STEP)
     cm = moment_balance(aero, geometry, grid, brake).CM
@@ -389,6 +384,17 @@ def _trim(
         other_trims=others,
         warnings=tuple(warnings),
     )
+
+
+def check_headwind(headwind: float) -> float:
+    """A head wind (m/s) a trim can be asked for, or InputError naming it."""
+    if not (np.isfinite(headwind) and abs(headwind) <= MAX_HEADWIND):
+        raise InputError(
+            "headwind",
+            headwind,
+            f"must be a speed between -{MAX_HEADWIND:g} and {MAX_HEADWIND:g} m/s",
+        )
+    return headwind
 
 
 def _check_brake(system: System, brake: float) -> None:
