@@ -310,11 +310,23 @@ def test_the_polars_mark_the_stall_and_the_largest_unstalled_lift_to_drag():
     best = next(line for line in ax2.get_lines() if "unstalled" in line.get_label())
     assert best.get_xdata()[0] <= stall
     curve = [ln for ln in ax2.get_lines() if ln.get_linestyle() in ("-", "--")]
-    unstalled = max(
-        max(y for x, y in zip(ln.get_xdata(), ln.get_ydata(), strict=True) if x <= stall)
-        for ln in curve
-        if ln.get_linestyle() == "-"
-    )
+    # the marker is the largest of exactly the points the solid curve draws (the point
+    # interpolated onto the stall included), whatever the last bit of a grid point at it
+    unstalled = max(max(ln.get_ydata()) for ln in curve if ln.get_linestyle() == "-")
     assert best.get_ydata()[0] == pytest.approx(unstalled, rel=1e-12)
     assert any("beyond the stall" in ln.get_label() for ln in ax2.get_lines())
     plt.close(fig)
+
+
+@pytest.mark.parametrize("nudge", [-1e-15, 0.0, 1e-15])
+def test_the_largest_unstalled_point_does_not_hang_on_the_last_bit_at_the_stall(nudge):
+    """A grid point at the stall to rounding: whichever side its margin's last bit puts it,
+    the largest unstalled value is the same (the stall point itself, interpolated or not)."""
+    from ramair.report.plots import largest_unstalled
+
+    x = np.linspace(0.0, 10.0, 11)
+    y = x.copy()  # rising through the stall at x = 5: the largest unstalled is y(5) = 5
+    margin = x - 5.0
+    margin[5] = nudge
+    bx, by = largest_unstalled(x, y, margin)
+    assert (bx, by) == pytest.approx((5.0, 5.0), abs=1e-12)

@@ -220,11 +220,10 @@ def polar_figure(system: System):
     plots.plot_stall(ax1, deg, p.CL, margin, label="$C_L$")
     plots.plot_stall(ax1, deg, p.CD, margin, label="$C_D$")
     plots.plot_stall(ax2, deg, p.L_D, margin, label="L/D", color="C2")
-    ok = a <= stall
-    i = int(np.argmax(np.where(ok, p.L_D, -np.inf)))
-    ax2.plot(deg[i], p.L_D[i], "o", color="C2", label=f"largest L/D {p.L_D[i]:.2f}, unstalled")
+    best_x, best = plots.largest_unstalled(deg, p.L_D, margin)
+    ax2.plot(best_x, best, "o", color="C2", label=f"largest L/D {best:.2f}, unstalled")
     beyond = int(np.argmax(p.L_D))
-    if not ok[beyond] and p.L_D[beyond] > p.L_D[i]:
+    if margin[beyond] > 0 and p.L_D[beyond] > best:
         ax2.plot(
             deg[beyond], p.L_D[beyond], "o", mfc="none", color="C2",
             label=f"{p.L_D[beyond]:.2f} beyond the stall (the model does not hold)",

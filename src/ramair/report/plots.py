@@ -99,6 +99,19 @@ def stall_pieces(x, y, margin) -> list[tuple[np.ndarray, np.ndarray, bool]]:
     return pieces
 
 
+def largest_unstalled(x, y, margin) -> tuple[float, float]:
+    """The (x, y) of the largest y over exactly the points `plot_stall` draws solid, the
+    point interpolated onto the stall included: a grid point at the stall to rounding must
+    not decide, by the last bit of its margin, which value is marked."""
+    solid = [(px, py) for px, py, stalled in stall_pieces(x, y, margin) if not stalled]
+    if not solid:
+        raise ValueError("the whole curve lies beyond the stall")
+    px = np.concatenate([p for p, _ in solid])
+    py = np.concatenate([q for _, q in solid])
+    k = int(np.argmax(py))
+    return float(px[k]), float(py[k])
+
+
 def plot_stall(ax, x, y, margin, label: str | None = None, **style) -> tuple[str, bool]:
     """Plot y against x solid before the stall and dashed beyond it (see `stall_pieces`),
     in one colour under one legend entry; returns the colour and whether any of the curve
