@@ -454,3 +454,39 @@ def test_turbulent_drops_are_each_their_own_seed(small):
                turbulence_scale=0.0, touchdown_only=True)  # fmt: skip
     assert np.array_equal(smooth.landing, none.landing)
     assert not np.array_equal(smooth.landing[0], batch.landing[0])
+
+
+def test_the_integral_wound_the_other_way_unwinds_in_a_saturated_reversal(small):
+    """Anti-windup judged by the integral's sign: a right turn wound the integral up (+);
+    a reversal then asks the largest left rate (saturated) while the canopy still turns
+    right, as in a reversal into a strong head wind. The integral must unwind toward 0 —
+    judged by the sign of the rate asked (err·rate > 0 here) it was frozen at +0.2 rad,
+    holding the brakes right and the canopy straight downwind — and an integral wound the
+    same way as the error must stay held."""
+    from ramair.mission.guidance import _control
+
+    _, gp = small
+    dt = 0.2
+    airspeed = gp[GP.AIRSPEED]
+    limit = min(gp[GP.MAX_RATE], 0.85 * gp[GP.SPIRAL_ACCEL] / airspeed)
+    nav = np.zeros(7)
+    nav[2] = 1000.0
+    nav[6] = 0.05  # still turning right, rad/s
+    gs = np.zeros(GUIDANCE_STATE.size)
+    gs[GS.INTEGRAL] = 0.2  # wound up by the right turn
+    before = gs[GS.INTEGRAL]
+    for _ in range(5):
+        _control(nav, dt, -2.0 * limit, airspeed, 0.0, gp, gs)  # asks beyond the limit
+    err = -limit - nav[6]
+    assert gs[GS.RATE_CMD] == pytest.approx(-limit)
+    # unwound by ki·err·dt each period: exactly five periods' worth
+    assert gs[GS.INTEGRAL] == pytest.approx(before + 5 * gp[GP.KI] * err * dt, rel=1e-12)
+    assert gs[GS.INTEGRAL] < before - 0.01
+    # wound the same way as the error (−, asked left, turning right): held while saturated
+    gs[GS.INTEGRAL] = -0.1
+    _control(nav, dt, -2.0 * limit, airspeed, 0.0, gp, gs)
+    assert gs[GS.INTEGRAL] == -0.1
+    # not saturated: integrates whatever its sign
+    gs[GS.INTEGRAL] = -0.1
+    _control(nav, dt, 0.5 * limit, airspeed, 0.0, gp, gs)
+    assert gs[GS.INTEGRAL] == pytest.approx(-0.1 + gp[GP.KI] * (0.5 * limit - 0.05) * dt)

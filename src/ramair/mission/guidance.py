@@ -427,9 +427,12 @@ def _control(nav, dt_control, rate, airspeed, sym, gp, gs):  # pragma: no cover
     # integral is held while the rate asked is at its limit, unless it unwinds: a large
     # canopy's turn builds up over some 9 s, and the integral wound up meanwhile carried
     # the standard system's S-turn reversals 20 % past the spiral boundary for 10–15 s
-    # (116 of 1,000 drops over the sounding, 2 with it held)
+    # (116 of 1,000 drops over the sounding, 2 with it held). Unwinding is judged by the
+    # integral's own sign, not the rate asked's: judged by the rate, an integral wound the
+    # other way before a saturated reversal was frozen there, and held the canopy straight
+    # downwind (92 of 1,000 GPS-navigated drops 5–13 km off)
     err = rate - nav[6]
-    if not saturated or err * rate < 0.0:
+    if not saturated or err * gs[GS.INTEGRAL] < 0.0:
         gs[GS.INTEGRAL] += gp[GP.KI] * err * dt_control
     cap = gp[GP.MAX_ASYM]
     gs[GS.INTEGRAL] = min(max(gs[GS.INTEGRAL], -cap), cap)
