@@ -231,80 +231,21 @@ def read_cell(path, lat: float, lon: float, field: str):
 
     cells: dict[tuple[str, float, np.datetime64], np.ndarray] = {}
     where = None
-    with open(path, "rb") as f:
-        while (h := eccodes.codes_grib_new_from_file(f)) is not None:
-            try:
-                name = _short_name(eccodes, h)
-                if name not in FORECAST_FIELDS:
-                    continue
-                if eccodes.codes_get(h, "typeOfLevel") != "isobaricInhPa":
-                    continue
-                ni, nj = eccodes.codes_get(h, "Ni"), eccodes.codes_get(h, "Nj")
-                grid = (
-                    eccodes.codes_get(h, "latitudeOfFirstGridPointInDegrees"),
-                    eccodes.codes_get(h, "latitudeOfLastGridPointInDegrees"),
-                    eccodes.codes_get(h, "longitudeOfFirstGridPointInDegrees"),
-                    eccodes.codes_get(h, "longitudeOfLastGridPointInDegrees"),
-                    ni,
-                    nj,
-                    eccodes.codes_get(h, "jPointsAreConsecutive"),
-                    eccodes.codes_get(h, "iScansNegatively"),
-                )
-                if where is not None and where[0] != grid:
-                    problem(
-                        f"its {name} messages are on another grid than its first ones; "
-                        "ramair reads forecasts whose fields share one grid"
-                    )
-                if where is None:
-                    kind = eccodes.codes_get(h, "gridType")  # a string: costly, so once a grid
-                    if kind != "regular_ll":
-                        problem(f"has a {kind} grid; ramair reads regular latitude-longitude grids")
-                    la0, la1, lo0, lo1 = grid[:4]
-                    if grid[6] or grid[7]:
-                        problem(
-                            "scans its grid in an order ramair does not read "
-                            "(columns first, or east to west)"
-                        )
-                    if lo1 < lo0:
-                        lo1 += 360.0  # a grid across the 0° (or 180°) meridian
-                    step = (lo1 - lo0) / (ni - 1) if ni > 1 else 0.0
-                    x = lo0 + (lon - lo0) % 360.0  # the drop zone in the grid's convention
-                    j, lat_a, lat_b = _bracket(la0, la1, nj, lat, "lat", problem)
-                    if ni > 1 and abs(ni * step - 360.0) < 1e-6 * 360.0 and x > lo1:
-                        i, lon_a, lon_b = ni - 1, lo1, lo1 + step  # a global grid's last cell
-                    else:
-                        i, lon_a, lon_b = _bracket(lo0, lo1, ni, x, "lon", problem)
-                    index = [
-                        j * ni + i,
-                        j * ni + (i + 1) % ni,
-                        (j + 1) * ni + i,
-                        (j + 1) * ni + (i + 1) % ni,
-                    ]
-                    shift = x - lon  # a whole number of turns: the cell in the caller's degrees
-                    where = (grid, index, (lat_a, lat_b), (lon_a - shift, lon_b - shift))
-                values = np.asarray(eccodes.codes_get_double_elements(h, "values", where[1]))
-                if eccodes.codes_get(h, "bitmapPresent"):
-                    values[values == eccodes.codes_get(h, "missingValue")] = np.nan
-                date, hhmm = (
-                    eccodes.codes_get(h, "validityDate"),
-                    eccodes.codes_get(h, "validityTime"),
-                )
-                when = np.datetime64(
-                    f"{date // 10000:04d}-{date // 100 % 100:02d}-{date % 100:02d}T"
-                    f"{hhmm // 100:02d}:{hhmm % 100:02d}",
-                    "ns",
-                )
-                key = (name, float(eccodes.codes_get(h, "level")), when)
-                if key in cells:
-                    problem(
-                        f"holds {name} at {key[1]:g} hPa for {when} twice (an ensemble? "
-                        "give one member's file)"
-                    )
-                cells[key] = values.reshape(2, 2)
-            except eccodes.CodesInternalError as exc:
-                problem(f"could not be decoded ({exc})")
-            finally:
-                eccodes.codes_release(h)
+    # NCEP's GFS and NAM pack u and v as two fields of one GRIB2 message: with ecCodes'
+    # multi-field support each field comes as a handle of its own (without it, the first
+    # field alone, and the file seemed to have no v)
+    eccodes.codes_grib_multi_support_on()
+    try:
+        with open(path, "rb") as f:
+            while (h := eccodes.codes_grib_new_from_file(f)) is not None:
+                try:
+                    where = _take(eccodes, h, lat, lon, where, cells, problem)
+                except eccodes.CodesInternalError as exc:
+                    problem(f"could not be decoded ({exc})")
+                finally:
+                    eccodes.codes_release(h)
+    finally:
+        eccodes.codes_grib_multi_support_off()
     if not cells:
         problem("holds no isobaric u, v, t, gh or z messages")
     names = sorted({k[0] for k in cells})
@@ -327,3 +268,75 @@ def read_cell(path, lat: float, lon: float, field: str):
             "longitude": np.array(lons),
         },
     )
+
+
+def _take(eccodes, h, lat: float, lon: float, where, cells: dict, problem):
+    """Put the 2 × 2 values around (lat, lon) of message field `h` into cells[(name, level,
+    time)] if it is an isobaric forecast field; return the grid cell `where` (its grid, the
+    four indices, the cell's latitudes and longitudes), found at the first such field."""
+    name = _short_name(eccodes, h)
+    if name not in FORECAST_FIELDS:
+        return where
+    if eccodes.codes_get(h, "typeOfLevel") != "isobaricInhPa":
+        return where
+    ni, nj = eccodes.codes_get(h, "Ni"), eccodes.codes_get(h, "Nj")
+    grid = (
+        eccodes.codes_get(h, "latitudeOfFirstGridPointInDegrees"),
+        eccodes.codes_get(h, "latitudeOfLastGridPointInDegrees"),
+        eccodes.codes_get(h, "longitudeOfFirstGridPointInDegrees"),
+        eccodes.codes_get(h, "longitudeOfLastGridPointInDegrees"),
+        ni,
+        nj,
+        eccodes.codes_get(h, "jPointsAreConsecutive"),
+        eccodes.codes_get(h, "iScansNegatively"),
+    )
+    if where is not None and where[0] != grid:
+        problem(
+            f"its {name} messages are on another grid than its first ones; "
+            "ramair reads forecasts whose fields share one grid"
+        )
+    if where is None:
+        kind = eccodes.codes_get(h, "gridType")  # a string: costly, so once a grid
+        if kind != "regular_ll":
+            problem(f"has a {kind} grid; ramair reads regular latitude-longitude grids")
+        la0, la1, lo0, lo1 = grid[:4]
+        if grid[6] or grid[7]:
+            problem(
+                "scans its grid in an order ramair does not read (columns first, or east to west)"
+            )
+        if lo1 < lo0:
+            lo1 += 360.0  # a grid across the 0° (or 180°) meridian
+        step = (lo1 - lo0) / (ni - 1) if ni > 1 else 0.0
+        x = lo0 + (lon - lo0) % 360.0  # the drop zone in the grid's convention
+        j, lat_a, lat_b = _bracket(la0, la1, nj, lat, "lat", problem)
+        if ni > 1 and abs(ni * step - 360.0) < 1e-6 * 360.0 and x > lo1:
+            i, lon_a, lon_b = ni - 1, lo1, lo1 + step  # a global grid's last cell
+        else:
+            i, lon_a, lon_b = _bracket(lo0, lo1, ni, x, "lon", problem)
+        index = [
+            j * ni + i,
+            j * ni + (i + 1) % ni,
+            (j + 1) * ni + i,
+            (j + 1) * ni + (i + 1) % ni,
+        ]
+        shift = x - lon  # a whole number of turns: the cell in the caller's degrees
+        where = (grid, index, (lat_a, lat_b), (lon_a - shift, lon_b - shift))
+    values = np.asarray(eccodes.codes_get_double_elements(h, "values", where[1]))
+    if eccodes.codes_get(h, "bitmapPresent"):
+        values[values == eccodes.codes_get(h, "missingValue")] = np.nan
+    date, hhmm = (
+        eccodes.codes_get(h, "validityDate"),
+        eccodes.codes_get(h, "validityTime"),
+    )
+    when = np.datetime64(
+        f"{date // 10000:04d}-{date // 100 % 100:02d}-{date % 100:02d}T"
+        f"{hhmm // 100:02d}:{hhmm % 100:02d}",
+        "ns",
+    )
+    key = (name, float(eccodes.codes_get(h, "level")), when)
+    if key in cells:
+        problem(
+            f"holds {name} at {key[1]:g} hPa for {when} twice (an ensemble? give one member's file)"
+        )
+    cells[key] = values.reshape(2, 2)
+    return where
