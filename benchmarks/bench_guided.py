@@ -126,7 +126,7 @@ def _guidance_calls(x, t0, reps, gusts, wind_h, wind_v, gp, gs, nav):  # pragma:
         t = t0 + 0.2 * k
         wind_at(t, -x[S6.Z], gusts, wind_h, wind_v, wv, wg, wr)
         navigate(x, t, gp, gs, nav)
-        wn, we = guidance_wind(wv[0], wv[1], gp, gs)
+        wn, we = guidance_wind(nav[2], wv[0], wv[1], gp, gs)
         guide(nav, 0.2, wn, we, gp, gs)
         acc += gs[GS.BRAKE_R]
     return acc

@@ -41,11 +41,17 @@ def _wind(speed: float, towards_deg: float) -> WindProfile:
     return WindProfile(np.array([-100.0, 20_000.0]), np.array([v, v]))
 
 
+#: The guidance law's own tests fly the oracle (the true state and wind): what they check
+#: is the law's decisions, not the navigation's errors (GNSS navigation, the default, has
+#: tests of its own below).
+ORACLE = GuidanceSettings(navigation="true")
+
+
 @pytest.fixture(scope="module")
 def small():
     system = load_system(EXAMPLES / "small-36m2.toml")
     model = build_model(system, "6dof", H0, environment=Environment(ground=0.0))
-    return model, guidance_params(model, GuidanceSettings(), 0.0)
+    return model, guidance_params(model, ORACLE, 0.0)
 
 
 def _start(model):
@@ -70,11 +76,14 @@ def test_the_compiled_loop_is_the_guidance_called_from_python(small, gps):
     nav = np.empty(7)
 
     def controller(t, states):
-        w = wind.at(np.array([-states[0, S6.Z]]))[0]
+        # GNSS navigation is given NaN for the true wind: were any guidance, navigation or
+        # control code to read the drop's true air, the brakes would be NaN and the tracks
+        # would part
+        w = wind.at(np.array([-states[0, S6.Z]]))[0] if not gps else np.full(3, np.nan)
         if t == 0.0:
             start_guidance(states[0], 0.0, 0.0, gp, gs)
         navigate(states[0], t, gp, gs, nav)
-        wn, we = guidance_wind(w[0], w[1], gp, gs)
+        wn, we = guidance_wind(nav[2], w[0], w[1], gp, gs)
         guide(nav, 0.2, wn, we, gp, gs)
         return np.array([[gs[GS.BRAKE_L], gs[GS.BRAKE_R]]])
 
@@ -141,7 +150,7 @@ def test_the_touchdown_heading_is_the_canopys_and_the_course_the_payloads(small)
 
 def _with_gps(gp, sigma_position=3.0, sigma_velocity=0.1, seed=7):
     gp = gp.copy()
-    gp[GP.NAVIGATION], gp[GP.GPS_PERIOD], gp[GP.ESTIMATOR_MEMORY] = NAV_GPS, 0.2, 60.0
+    gp[GP.NAVIGATION], gp[GP.GPS_PERIOD] = NAV_GPS, 0.2
     gp[GP.SIGMA_POSITION], gp[GP.SIGMA_VELOCITY], gp[GP.SEED] = (
         sigma_position,
         sigma_velocity,
@@ -151,14 +160,17 @@ def _with_gps(gp, sigma_position=3.0, sigma_velocity=0.1, seed=7):
 
 
 def test_gps_navigation_and_the_wind_estimate(small):
-    """With GPS-like fixes (σ 3 m and 0.1 m/s, 5 Hz) and the wind unknown to the guidance,
-    the estimator recovers a steady 4 m/s wind within 0.5 m/s once the S-turns have spread
-    its courses, and the drop still lands within 50 m; each drop's noise is its own."""
+    """With GNSS fixes (σ 3 m and 0.1 m/s, 5 Hz), an exact heading sensor and no forecast
+    (calm air, σ 10 m/s about it), the estimator recovers a steady 4 m/s wind within
+    0.5 m/s by the touchdown, and the drop still lands within 50 m; each drop's noise is
+    its own."""
     model, gp = small
     wind = _wind(4.0, 300.0)
     truth = wind.at(np.array([1000.0]))[0][:2]
     starts = np.repeat(_start(model)[None], 2, axis=0)
-    f = fly(model, starts, _with_gps(gp), wind=wind, duration=1200.0, record_every=5)
+    gp = _with_gps(gp)
+    gp[GP.SIGMA_HEADING] = gp[GP.HEADING_BIAS] = 0.0
+    f = fly(model, starts, gp, wind=wind, duration=1200.0, record_every=5)
     for k in range(2):
         gs = f.guidance_state[k]
         assert gs[GS.WIND_OK] == 1.0
@@ -223,21 +235,40 @@ def test_bad_guidance_values_are_refused(tmp_path, table, text, field):
 
 
 @pytest.mark.parametrize(
-    ("mission", "within"),
-    [("standard-35000ft-20km.toml", 50.0), ("standard-25000ft.toml", 100.0)],
-    ids=["calm, 35,000 ft, 20 km", "the shipped sounding, 25,000 ft, at the CARP"],
+    ("mission", "navigation", "within"),
+    [
+        ("standard-35000ft-20km.toml", "true", 50.0),
+        ("standard-25000ft.toml", "true", 100.0),
+        ("standard-35000ft-20km.toml", "gps", 100.0),
+        ("standard-25000ft.toml", "gps", 100.0),
+        ("heavy-25000ft.toml", "gps", 100.0),
+    ],
+    ids=[
+        "oracle: calm, 35,000 ft, 20 km",
+        "oracle: the shipped sounding, 25,000 ft, at the CARP",
+        "gnss: calm, 35,000 ft, 20 km",
+        "gnss: the shipped sounding, 25,000 ft, at the CARP",
+        "gnss: the heavy system over the sounding",
+    ],
 )
-def test_the_standard_system_lands_the_shipped_missions(mission, within):
-    """§1's drops: from 35,000 ft with a 20 km offset in calm air, within 50 m (measured
-    43 m); over the shipped sounding from 25,000 ft released at the CARP, within 100 m
-    (measured 23.5 m), landing into the surface wind (from 200°, where the jet aloft blows
-    from 260°: the final is planned by the forecast's wind near the ground); the flare's
+def test_the_standard_system_lands_the_shipped_missions(mission, navigation, within):
+    """§1's drops: from 35,000 ft with a 20 km offset in calm air, within 50 m with the
+    oracle (measured 12.6 m) and within 100 m with GNSS navigation and the wind estimator
+    (measured 58.7 m: the heading sensor's bias, estimated only through the turns, is a
+    wind error across the heading); over the shipped sounding from 25,000 ft released at
+    the CARP (its shear: the jet aloft from 260°, the surface wind from 200°), within
+    100 m, landing into the surface wind (the final is planned by the forecast's wind near
+    the ground) — with either navigation, and for the heavy system too; the flare's
     touchdown descends slower than the glide."""
+    from dataclasses import replace
+
     from ramair.mission import load_mission
     from ramair.mission.flight import fly_mission
 
     loaded = load_mission(EXAMPLES / "missions" / mission)
+    loaded = replace(loaded, guidance=replace(loaded.guidance, navigation=navigation))
     result = fly_mission(loaded, record_every=200)
+    assert result.to_dict()["navigation"] == navigation
     data = result.to_dict()
     assert data["status"] == "landed"
     assert data["miss_m"] < within
@@ -266,10 +297,17 @@ def test_the_approach_is_flown_steady_and_unbraked(small):
     final = phases == 2
     approach = final & (height <= top)
     start = t[np.argmax(approach)]
-    settled = approach & (t >= start + 1.5)
+    # the brakes are let go at the first control period (0.2 s) in the approach, which the
+    # records (every 0.1 s) may see up to a period before the guidance does
+    settled = approach & (t >= start + 1.5 + 0.2)
     assert np.sum(settled) > 20  # some 6 s of it, every 0.1 s
-    # no symmetric part: the lines' first-order lag (0.2 s) leaves under 0.5° after 1.5 s
-    assert np.max(np.min(brakes[settled], axis=1)) < math.radians(0.5)
+    # no symmetric part: the lines' first-order lag (0.2 s) leaves under 0.5° after 1.5 s.
+    # The lesser brake is the symmetric part but in a reversal of the small turn
+    # corrections, where one line lags in as the other lags out (both 0.5° for a 0.2 s
+    # record at 23 m): the median holds none, and no moment 1°
+    lesser = np.min(brakes[settled], axis=1)
+    assert np.median(lesser) < math.radians(0.05)
+    assert np.max(lesser) < math.radians(1.0)
     line = math.radians(45.0) + math.pi  # into the wind: the final's direction
     course = np.array([math.atan2(v[1], v[0]) for v in map(_ground_velocity, s[settled])])
     off = (course - line + math.pi) % (2 * math.pi) - math.pi
@@ -284,14 +322,19 @@ def test_the_turn_gain_is_scheduled_by_the_true_airspeed():
     √(ρ_low/ρ) in the drop's own air; read between its 1,000 m steps it is that ratio to
     0.1 % up to 10 km above the ground (the hot day's sounding; measured 0.09 %) and to
     0.4 % across the tropopause's kink (0.38 % at 11 km); and over the sounding's nominal drop
-    the S-turns keep inside §8.3's spiral boundary: under 1 s past it in all (44 s with
-    the gain fixed at the ground's and the integral let wind up, 31 s with the gain
-    scheduled alone — the Python controller's run, every control period)."""
+    (the oracle's navigation) the turns keep to §8.3's spiral boundary: under 3 s past it
+    in all and never 1 % past it (measured 2.6 s at u·r = 4.01 m/s², in the loiter's turn
+    to face the wind; 0.6 s before that turn was flown; 44 s with the gain fixed at the
+    ground's and the integral let wind up, 31 s with the gain scheduled alone — the Python
+    controller's run, every control period)."""
+    from dataclasses import replace
+
     from ramair.mission import load_mission
     from ramair.mission.flight import fly_mission
     from ramair.mission.guidance import air_ratio
 
     mission = load_mission(EXAMPLES / "missions" / "standard-25000ft.toml")
+    mission = replace(mission, guidance=replace(mission.guidance, navigation="true"))
     result = fly_mission(mission, record_every=200)
     gp, env = result.gp, mission.environment
     low = env.ground + 200.0
@@ -300,16 +343,22 @@ def test_the_turn_gain_is_scheduled_by_the_true_airspeed():
         exact = math.sqrt(rho(np.array([low]))[0] / rho(np.array([altitude]))[0])
         within = 1e-3 if altitude < env.ground + 10_000.0 else 4e-3
         assert air_ratio(gp, altitude) == pytest.approx(exact, rel=within)
-    assert result.flight.spiral_total[0] < 1.0
+    f = result.flight
+    assert f.spiral_total[0] < 3.0
+    s = f.states[0][f.valid[0]]
+    air = np.array([_ground_velocity(x) for x in s])[:, :2] - f.wind[0][f.valid[0]][:, :2]
+    rate = np.array([heading_rate(x) for x in s])
+    assert np.max(np.abs(rate) * np.hypot(*air.T)) < 1.01 * gp[GP.SPIRAL_ACCEL]
 
 
 def test_the_standard_system_in_a_light_wind(small):
     """From 35,000 ft and 20 km in a steady 4 m/s wind from the west, over sea-level
-    ground: within 50 m (measured 15 m), the last leg into the wind."""
+    ground, with the oracle's wind: within 50 m (measured 15 m), the last leg into the
+    wind."""
     system = load_system(EXAMPLES / "standard-300m2.toml")
     h0 = 10_668.0
     model = build_model(system, "6dof", h0, environment=Environment(ground=0.0))
-    gp = guidance_params(model, GuidanceSettings(), 0.0)
+    gp = guidance_params(model, ORACLE, 0.0)
     x0, _ = model.equilibrium(0.0, h0, heading=math.pi)
     x0 = x0.copy()
     x0[S6.X] = 20_000.0
@@ -344,7 +393,7 @@ def test_a_batch_of_different_drops_flies_each_as_alone(small):
     rerigged = build_model(rigged, "6dof", H0, environment=ground)
     factored = model.with_aero_factors(0.94, 1.08)
     models = [model, other, rerigged, factored]
-    gps = np.stack([gp, guidance_params(other, GuidanceSettings(), 0.0), gp, gp])
+    gps = np.stack([gp, guidance_params(other, ORACLE, 0.0), gp, gp])
     starts = np.stack([_start(m) for m in models])
     starts[1:, S6.Y] = [800.0, -600.0, 300.0]
     winds = [_wind(3.0, 45.0), _wind(5.0, 200.0), _wind(2.0, 100.0), _wind(4.0, 300.0)]

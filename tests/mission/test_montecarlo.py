@@ -108,12 +108,21 @@ def test_the_accuracy_is_the_definitions():
     assert acc.spiral_exceedances == 1  # the first, 12 s in one spell
     again = mc.Accuracy.of(_rows(misses))
     assert again == acc  # the bootstrap is seeded
+    # drops that did not land are a result: beyond every circle, so a CEP whose share
+    # they hold is None (no radius holds it), and so is an interval's bound among them
     lost = mc.Accuracy.of(_rows([10.0, 20.0, math.inf, math.inf]))
-    assert lost.landed == 2 and lost.within_100m == 0.5 and math.isinf(lost.cep90)
+    assert lost.landed == 2 and lost.within_100m == 0.5
+    assert lost.cep50 == 20.0 and lost.cep90 is None
+    assert lost.cep90_interval[1] is None  # its upper bound among the lost drops
+    most = mc.Accuracy.of(_rows([10.0, math.inf, math.inf]))
+    assert most.cep50 is None and most.cep50_interval[1] is None
+    none = mc.Accuracy.of(_rows([math.inf]))
+    assert none.landed == 0 and none.mpi_north is None and none.touchdown_w is None
+    assert none.to_dict()["mpi_offset_m"] is None
     crosswind = mc.Accuracy.of(_rows([5.0, 5.0], heading=60.0))
     assert crosswind.into_wind == 0.0
     calm = mc.Accuracy.of(_rows([5.0], wind=1.0))
-    assert math.isnan(calm.into_wind)
+    assert calm.into_wind is None  # calm air: not applicable
 
 
 @pytest.mark.parametrize(
@@ -155,7 +164,7 @@ def test_ramair_montecarlo_writes_resumes_and_refuses(tmp_path):
     assert data["n"] == 3 and data["seed"] == 5
     rows_file = out / "small-guided-light-wind-montecarlo.csv"
     before = rows_file.read_text().splitlines()
-    assert len(before) == 4 + 1 + 3  # the header lines, the columns, three rows
+    assert len(before) == 5 + 1 + 3  # the header lines, the columns, three rows
     assert before[3] == "# plant = 6dof" and data["plant"] == "6dof"
     for name in (
         "small-guided-light-wind-landings.geojson",
@@ -176,8 +185,79 @@ def test_ramair_montecarlo_writes_resumes_and_refuses(tmp_path):
     assert reduced.exit_code == 0, reduced.output
     assert json.loads(reduced.stdout)["plant"] == "reduced"
     own = (out / "small-guided-light-wind-reduced-montecarlo.csv").read_text().splitlines()
-    assert own[3] == "# plant = reduced" and len(own) == 4 + 1 + 3
+    assert own[3] == "# plant = reduced" and len(own) == 5 + 1 + 3
     assert (out / "small-guided-light-wind-reduced-montecarlo.png").stat().st_size > 0
     assert rows_file.read_text().splitlines() == after
     bad = run_cli(*args[:-1], "--plant", "rigid")
     assert bad.exit_code == 2 and "--plant" in bad.output and "Traceback" not in bad.output
+
+
+CALM = MISSION.parent / "standard-35000ft-20km.toml"
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_a_calm_air_study_is_a_result_with_into_the_wind_not_applicable(tmp_path, seed):
+    """The shipped calm mission with -n 1 (it failed for 16 of 24 seeds: "non-finite
+    into_wind (nan)", exit 1, files left behind): a result, "into the wind" null in the
+    JSON, not applicable in the table, which says why; the navigation flown is named."""
+    import json
+
+    from tests.conftest import run_cli
+
+    args = ("montecarlo", CALM, "-n", "1", "--seed", seed, "--plant", "reduced")
+    result = run_cli(*args, "--out", tmp_path / "j", "--json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["into_wind"] is None and data["landed"] == 1
+    assert data["navigation"] == "gps"
+    table = run_cli(*args, "--out", tmp_path / "t")
+    assert table.exit_code == 0, table.output
+    assert "into the wind: not applicable" in table.output
+    assert "GNSS navigation" in table.output
+
+
+def test_drops_that_do_not_land_are_counted_and_shown(tmp_path, monkeypatch):
+    """A study where some drops do not land (their time cut short): exit 0, the count in
+    the JSON and the table's note, CEPs null where their share did not land, the plot and
+    the landings written."""
+    import json
+
+    from ramair.mission import flight
+    from tests.conftest import run_cli
+
+    real = flight.released
+
+    def short(mission, dt=0.02):  # time for some drops, not all
+        r = real(mission, dt)
+        return flight.Release(
+            r.plan, r.model, r.state, r.gp, r.profile, r.top, r.dt, 0.0 * r.duration + 1.0
+        )
+
+    monkeypatch.setattr(flight, "released", short)
+    out = tmp_path / "out"
+    result = run_cli("montecarlo", MISSION, "-n", "3", "--out", out, "--json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["landed"] == 0 and data["n"] == 3
+    assert data["cep50_m"] is None and data["into_wind"] is None
+    assert (out / "small-guided-light-wind-landings.geojson").is_file()
+    assert (out / "small-guided-light-wind-montecarlo.png").is_file()
+    table = run_cli("montecarlo", MISSION, "-n", "3", "--out", out)
+    assert "3 of 3 drops did not land" in table.output
+
+
+def test_a_failed_study_leaves_no_landings_or_plot(tmp_path, monkeypatch):
+    """A study whose result cannot be made writes neither its landings nor its plot."""
+    from ramair.errors import AnalysisError
+    from tests.conftest import run_cli
+
+    def fails(rows):
+        raise AnalysisError("the accuracy could not be made")
+
+    monkeypatch.setattr(mc.Accuracy, "of", staticmethod(fails))
+    out = tmp_path / "out"
+    result = run_cli("montecarlo", MISSION, "-n", "2", "--out", out)
+    assert result.exit_code == 1
+    assert "could not be made" in result.output
+    left = sorted(p.name for p in out.iterdir()) if out.exists() else []
+    assert left == ["small-guided-light-wind-montecarlo.csv"]  # the resumable rows alone

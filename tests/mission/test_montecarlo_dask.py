@@ -17,6 +17,7 @@ import pytest
 
 from ramair.mission import load_mission
 from ramair.mission import montecarlo as mc
+from tests.conftest import run_cli
 from tests.mission.test_montecarlo import MISSION
 
 distributed = pytest.importorskip("dask.distributed")
@@ -106,3 +107,36 @@ def test_ramair_montecarlo_on_a_scheduler(client, tmp_path):
     assert bad.exit_code == 2
     assert bad.output.startswith("ramair: error: --scheduler") and "Traceback" not in bad.output
     assert not (tmp_path / "bad").exists()
+
+
+@pytest.mark.parametrize("kind", ["silent port", "web address", "no host", "garbage"])
+def test_a_scheduler_that_is_not_one_is_refused_in_one_line(tmp_path, kind):
+    """`--scheduler` at a port that accepts and says nothing (a dashboard's), at an http://
+    address, at a host that is not there, or at garbage: one line naming the option, exit
+    2, within the handshake's time, and no client left to fail at exit."""
+    import socket
+    import threading
+    import time
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(4)
+    port = server.getsockname()[1]
+    accepted = []
+    threading.Thread(target=lambda: accepted.append(server.accept()), daemon=True).start()
+    address = {
+        "silent port": f"tcp://127.0.0.1:{port}",
+        "web address": "http://localhost:8787",
+        "no host": "tcp://127.0.0.1:1",
+        "garbage": "garbage",
+    }[kind]
+    t0 = time.monotonic()
+    result = run_cli(
+        "montecarlo", MISSION, "-n", "2", "--out", tmp_path / "out", "--scheduler", address
+    )
+    assert result.exit_code == 2, result.output
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("ramair: error: --scheduler")
+    assert time.monotonic() - t0 < 20.0
+    assert not (tmp_path / "out").exists()
+    server.close()

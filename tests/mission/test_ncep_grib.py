@@ -56,9 +56,8 @@ def _eccodes_profile():
                 return grid[k]
 
             fy, fx = (LAT - la0) / (la1 - la0), (x - lo0) / (lo1 - lo0)
-            values[name] = (
-                (1 - fy) * ((1 - fx) * at(la0, lo0) + fx * at(la0, lo1))
-                + fy * ((1 - fx) * at(la1, lo0) + fx * at(la1, lo1))
+            values[name] = (1 - fy) * ((1 - fx) * at(la0, lo0) + fx * at(la0, lo1)) + fy * (
+                (1 - fx) * at(la1, lo0) + fx * at(la1, lo1)
             )
         radius = 6_356_766.0  # the geopotential radius: z = R·H/(R − H)
         z = radius * values["gh"] / (radius - values["gh"])

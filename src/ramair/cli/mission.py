@@ -100,7 +100,9 @@ def fly_cmd(
     """Fly one guided drop of a mission: released at its release point (the CARP of `plan`
     when it names none), homing, S-turns to spend height, a final leg into the wind whose
     glide the brakes hold, the flare; the miss distance and the touchdown. The mission's
-    [guidance] and [control] tables tune it (docs/guidance.md)."""
+    [guidance] and [control] tables tune it, and [navigation] says what it knows: GNSS
+    fixes and its own wind estimate (the default), or the true state (source = "true", an
+    oracle, named so in every output; docs/guidance.md)."""
     from ramair.errors import AnalysisError, InputError
     from ramair.files import atomic_paths, check_output_folder, write_atomic
     from ramair.mission import load_mission
@@ -127,7 +129,12 @@ def fly_cmd(
         write_csv(tmp["csv"], [{k: cols[k][i] for k in cols} for i in range(n)])
         write_atomic(tmp["geojson"], track_geojson(result, cols))
         plots().save_figure(
-            plots().flight_figure(cols, result, title("", mission.name)), tmp["png"]
+            plots().flight_figure(
+                cols,
+                result,
+                title("", f"{mission.name} ({NAVIGATION_LABELS[mission.guidance.navigation]})"),
+            ),
+            tmp["png"],
         )
     data = {**data, **{k: str(v) for k, v in paths.items()}}
     warn(result.plan.warnings)
@@ -136,7 +143,11 @@ def fly_cmd(
         return
     show(
         quantity_table(
-            title(mission.name, f"Guided drop ({result.flight.model.name})"),
+            title(
+                mission.name,
+                f"Guided drop ({result.flight.model.name}, "
+                f"{NAVIGATION_LABELS[mission.guidance.navigation]})",
+            ),
             data,
             GuidedFlight.QUANTITIES,
         ),
@@ -195,8 +206,8 @@ def montecarlo_cmd(
     from ramair.mission import montecarlo as mc
 
     check_output_folder(out_dir, "--out")
-    if not 1 <= n <= 10_000_000:
-        raise InputError("-n", n, "must be a whole number from 1 to 10,000,000")
+    if not 1 <= n <= mc.MAX_DROPS:
+        raise InputError("-n", n, f"must be a whole number from 1 to {mc.MAX_DROPS:,}")
     if not 0 <= seed < 2**63:
         raise InputError("--seed", seed, "must be a whole number from 0 to 2^63 − 1")
     if plant is not None and plant not in mc.PLANTS:
@@ -215,38 +226,80 @@ def montecarlo_cmd(
     for path in (rows_path, *paths.values()):
         if path.exists() and (not path.is_file() or any(path.samefile(f) for f in inputs)):
             raise InputError("--out", str(out_dir), f"{path.name} there is not a file to replace")
-    study = mc.Study.of(mission, seed, plant)
-    mc.read_rows(rows_path, study)  # refuse another study's file before flying
+    # the cluster is asked first: a wrong address is refused before the study's set-up
     client = _cluster(scheduler) if scheduler else None
-    out_dir.mkdir(parents=True, exist_ok=True)
     try:
+        study = mc.Study.of(mission, seed, plant)
+        mc.read_rows(rows_path, study)  # refuse another study's file before flying
+        out_dir.mkdir(parents=True, exist_ok=True)
         rows = _run_with_progress(study, n, rows_path, client)
     finally:
         if client is not None:
             client.close()
+    navigation_label = NAVIGATION_LABELS[mission.guidance.navigation]
     accuracy = mc.Accuracy.of(rows)
+    # the result is made whole before any file is written: a failure leaves none behind
+    data = finite(
+        {
+            "mission": mission.name,
+            "seed": seed,
+            "plant": plant,
+            "navigation": mission.guidance.navigation,
+            **accuracy.to_dict(),
+        }
+    )
+    figure = plots().montecarlo_figure(
+        rows, accuracy, title("", f"{mission.name} ({plant}, {navigation_label})")
+    )
     with atomic_paths(paths) as tmp:
         write_atomic(tmp["geojson"], mc.landings_geojson(study, rows))
-        plots().save_figure(
-            plots().montecarlo_figure(rows, accuracy, title("", f"{mission.name} ({plant})")),
-            tmp["png"],
-        )
-    data = finite({"mission": mission.name, "seed": seed, "plant": plant, **accuracy.to_dict()})
+        plots().save_figure(figure, tmp["png"])
     data = {**data, "rows": str(rows_path), **{k: str(v) for k, v in paths.items()}}
     if json_out:
         print_json(data)
         return
     show(
         quantity_table(
-            title(mission.name, f"Monte Carlo, {n} drops ({plant}), seed {seed}"),
+            title(
+                mission.name, f"Monte Carlo, {n} drops ({plant}, {navigation_label}), seed {seed}"
+            ),
             data,
             mc.Accuracy.QUANTITIES,
         ),
-        f"CEP50 95 % interval {accuracy.cep50_interval[0]:.0f}–{accuracy.cep50_interval[1]:.0f}"
-        f" m, CEP90 {accuracy.cep90_interval[0]:.0f}–{accuracy.cep90_interval[1]:.0f} m "
-        f"(bootstrap, {mc.BOOTSTRAP} resamples)",
+        *_accuracy_notes(accuracy),
         f"rows: {rows_path}; landings: {paths['geojson']}; plot: {paths['png']}",
     )
+
+
+def _accuracy_notes(accuracy) -> list[str]:
+    """The lines under a study's table: the CEPs' intervals, and what does not apply."""
+    from ramair.mission import montecarlo as mc
+
+    def span(interval):
+        low, high = interval
+        if low is None:
+            return "beyond the landings"
+        return f"{low:.0f}–{high:.0f} m" if high is not None else f"{low:.0f} m – beyond"
+
+    notes = [
+        f"CEP50 95 % interval {span(accuracy.cep50_interval)}, CEP90 "
+        f"{span(accuracy.cep90_interval)} (bootstrap, {mc.BOOTSTRAP} resamples)"
+    ]
+    lost = accuracy.n - accuracy.landed
+    if lost:
+        notes.append(
+            f"{lost} of {accuracy.n} drops did not land; they count as misses beyond every "
+            "circle" + ("" if accuracy.cep50 is not None else ", so no CEP50 holds half")
+        )
+    if accuracy.into_wind is None:
+        notes.append(
+            "into the wind: not applicable — no drop landed in a surface wind over 2 m/s"
+        )
+    return notes
+
+
+#: How each navigation is named on tables and plots.
+NAVIGATION_LABELS = {"gps": "GNSS navigation", "true": "oracle: the true state and wind"}
 
 
 def _cluster(address: str):
@@ -259,12 +312,50 @@ def _cluster(address: str):
         raise InputError(
             "--scheduler", address, "needs dask.distributed: pip install 'ramair[cluster]'"
         ) from None
+    scheme = address.split("://", 1)[0] if "://" in address else "tcp"
+    if scheme not in SCHEDULER_SCHEMES:
+        raise InputError(
+            "--scheduler",
+            address,
+            "must be a Dask scheduler's address, tcp://HOST:PORT (a dashboard's web address "
+            "is not one)",
+        )
+    # the scheduler must answer Dask's handshake within the time: a port that accepts and
+    # says nothing (a dashboard's, say) had the client wait for ever
+    problem = _probe_scheduler(address, SCHEDULER_TIMEOUT)
+    if problem:
+        raise InputError("--scheduler", address, f"no Dask scheduler answers there ({problem})")
     try:
-        return Client(address, timeout=10, set_as_default=False)
+        return Client(address, timeout=SCHEDULER_TIMEOUT, set_as_default=False)
     except (OSError, TimeoutError, ValueError) as exc:
         raise InputError(
             "--scheduler", address, f"no Dask scheduler answers there ({exc})"
         ) from None
+
+
+#: The schemes of a Dask scheduler's address, and the seconds it has to answer.
+SCHEDULER_SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
+SCHEDULER_TIMEOUT = 10.0
+
+
+def _probe_scheduler(address: str, seconds: float) -> str:
+    """'' if a Dask scheduler completes the comm handshake at `address` within `seconds`,
+    else why not, in a few words (no client is made, so none is left to fail at exit)."""
+    import asyncio
+
+    from distributed.comm import connect
+
+    async def handshake():
+        comm = await connect(address, timeout=seconds)
+        await comm.close()
+
+    try:
+        asyncio.run(asyncio.wait_for(handshake(), seconds + 1.0))
+    except TimeoutError:
+        return f"nothing answered Dask's handshake within {seconds:g} s"
+    except (OSError, ValueError, TypeError) as exc:
+        return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    return ""
 
 
 def _run_with_progress(study, n: int, path: Path, client=None) -> list[dict]:

@@ -31,6 +31,7 @@ from ramair.errors import AnalysisError, InputError
 from ramair.mission.guidance import (
     AIR_POINTS,
     AIR_STEP,
+    FORECAST_POINTS,
     GLIDE_POINTS,
     GP,
     GS,
@@ -113,7 +114,7 @@ def _fly_one(
                 beyond = 0.0
         if guided and s % period == 0:
             navigate(x, t, gpj, gsj, nav)
-            wn, we = guidance_wind(wv[0], wv[1], gpj, gsj)
+            wn, we = guidance_wind(nav[2], wv[0], wv[1], gpj, gsj)
             guide(nav, period * dt, wn, we, gpj, gsj)
             cv[0, 0], cv[0, 1] = gsj[GS.BRAKE_L], gsj[GS.BRAKE_R]
             ct[0] = t
@@ -174,6 +175,15 @@ keep_cache_current(globals())
 
 
 # --- the Python side ---------------------------------------------------------------------
+
+
+#: The forecast the guidance is given is tabulated every FORECAST_STEP m from the ground
+#: (FORECAST_POINTS of them: 16.7 km).
+FORECAST_STEP = 70.0
+#: Without a forecast, the wind estimator starts from calm air with this σ (m/s).
+UNKNOWN_WIND_SIGMA = 10.0
+#: ... correlated over this height (m).
+UNKNOWN_WIND_CORRELATION = 5000.0
 
 
 def flare_height(model, brake: float, rate: float, altitude: float) -> float:
@@ -284,11 +294,36 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
         gp[GP.FINAL_WIND_KNOWN] = 1.0
         gp[GP.FINAL_LAYER] = layer
         gp[GP.NEAR_WIND_N], gp[GP.NEAR_WIND_E] = mean_wind(layer, NEAR * layer)
+        # the forecast the navigation's wind estimator starts from, from the ground up
+        gp[GP.FORECAST_STEP] = FORECAST_STEP
+        heights = ground + FORECAST_STEP * np.arange(FORECAST_POINTS)
+        v = np.asarray(forecast.at(heights), dtype=float)
+        gp[GP.FORECAST_N : GP.FORECAST_N + FORECAST_POINTS] = v[:, 0]
+        gp[GP.FORECAST_E : GP.FORECAST_E + FORECAST_POINTS] = v[:, 1]
     gp[GP.REACH] = float(model.payload_offset[2])
     gp[GP.NAVIGATION] = NAV_GPS if settings.navigation == "gps" else NAV_TRUE
-    gp[GP.SIGMA_POSITION], gp[GP.SIGMA_VELOCITY] = settings.sigma_position, settings.sigma_velocity
-    gp[GP.GPS_PERIOD], gp[GP.ESTIMATOR_MEMORY] = settings.gps_period, settings.estimator_memory
-    gp[GP.SEED] = settings.seed
+    for slot, value in (
+        (GP.SIGMA_POSITION, settings.sigma_position),
+        (GP.SIGMA_ALTITUDE, settings.sigma_altitude),
+        (GP.GNSS_CORRELATION, settings.gnss_correlation),
+        (GP.SIGMA_VELOCITY, settings.sigma_velocity),
+        (GP.GPS_PERIOD, settings.gps_period),
+        (GP.LATENCY, settings.latency),
+        (GP.SIGMA_HEADING, settings.sigma_heading),
+        (GP.HEADING_BIAS, settings.heading_bias),
+        (GP.AGL_RANGE, settings.agl_range),
+        (GP.SIGMA_AGL, settings.sigma_agl),
+        (GP.EST_SIGMA_WIND, settings.est_sigma_wind),
+        (GP.EST_CORRELATION, settings.est_correlation),
+        (GP.EST_SIGMA_SPEED, settings.est_sigma_speed),
+        (GP.EST_NOISE, settings.est_noise),
+        (GP.SEED, settings.seed),
+    ):
+        gp[slot] = value
+    if forecast is None:  # nothing known of the wind: calm, and a wide prior about it —
+        # the wind itself, which holds over a longer height than a forecast's error does
+        gp[GP.EST_SIGMA_WIND] = max(settings.est_sigma_wind, UNKNOWN_WIND_SIGMA)
+        gp[GP.EST_CORRELATION] = max(settings.est_correlation, UNKNOWN_WIND_CORRELATION)
     return gp
 
 
@@ -578,12 +613,19 @@ class MissionFlight:
         if int(self.flight.status[0]) != GROUND:
             from ramair.dynamics.integrate import STATUS_TEXT
 
-            return {"mission": mission.name, "status": STATUS_TEXT[int(self.flight.status[0])]}
+            return {
+                "mission": mission.name,
+                "navigation": mission.guidance.navigation,
+                "status": STATUS_TEXT[int(self.flight.status[0])],
+            }
         td = self.flight.touchdown()
         lat, lon, _ = ned_to_geodetic([td.north, td.east, 0.0], mission.target)
         return {
             "mission": mission.name,
             "model": self.flight.model.name,
+            # which navigation was flown: "gps" (GNSS and the wind estimator) or "true"
+            # (the oracle: the true state and wind)
+            "navigation": mission.guidance.navigation,
             "status": "landed",
             "miss_m": td.miss,
             "touchdown": {

@@ -30,9 +30,11 @@ HOMING, LOITER, FINAL, FLARE, UNGUIDED = 0, 1, 2, 3, 4
 NAV_TRUE, NAV_GPS = 0, 1
 #: The laws, in the order of `settings.LAWS`: phased; homing with a dead band; none.
 LAW_PHASED, LAW_HOMING, LAW_NONE = 0, 1, 2
-#: The wind estimate is used once the courses it saw are this spread: the mean resultant
-#: length of their unit vectors below it (1: one course; 0: evenly around).
-SPREAD_NEEDED = 0.6
+#: Above this fraction of the airspeed, the wind where the canopy loiters is strong: it
+#: faces the wind instead of flying S-turns across it.
+STRONG_WIND = 0.5
+#: A loiter more than this many S-turn half widths from the loiter point L goes back to L.
+LEASH = 3.0
 #: The largest angle (rad) the final leg weaves off the line to the target.
 MAX_WEAVE = np.radians(50.0)
 #: Symmetric deflections tabulated for the final's glide control (GLIDE_U, GLIDE_W).
@@ -58,6 +60,24 @@ INTERCEPT = np.radians(15.0)
 AIR_POINTS = 17
 #: ... this far apart (m), from the ground up.
 AIR_STEP = 1000.0
+#: The forecast the guidance knows is tabulated at this many heights from the ground up.
+FORECAST_POINTS = 240
+#: The wind estimator takes no fix while the canopy turns faster than this (rad/s): in a
+#: turn the horizontal airspeed is not the straight glide's the glide table gives.
+EST_STRAIGHT = np.radians(3.0)
+#: ... nor while the brakes differ by more than this (rad).
+EST_ASYM = np.radians(8.0)
+#: The wind estimator's state: the forecast's error north and east, the heading sensor's
+#: bias. (The airspeed is the glide table's: a factor on it as a state too gave the filter
+#: k = 0, W = v_g — no airspeed, all wind — which fits every fix whatever the heading's
+#: noise, and it went there: k 0.2 after 2,000 fixes of 1.5° noise.)
+EST_SIZE = 3
+#: ... nor while the symmetric brake moved by more than this (rad) since the last fix ...
+EST_BRAKE_STEP = np.radians(0.5)
+#: ... nor until the canopy has flown so for this long (s).
+EST_SETTLE = 6.0
+#: ... and rejects a fix whose innovation is beyond this many of its σ.
+EST_GATE = 5.0
 PHASE_NAMES = ("homing", "loiter", "final", "flare", "unguided")
 
 GUIDANCE_PARAMS = Layout(
@@ -89,12 +109,25 @@ GUIDANCE_PARAMS = Layout(
             "glide_u", "m/s", "horizontal airspeed at GLIDE_POINTS brakes from 0 to glide_brake", 5
         ),
         Slot("glide_w", "m/s", "rate of descent at the same brakes", 5),
-        Slot("navigation", "—", "NAV_TRUE: the true state; NAV_GPS: GPS-like fixes"),
-        Slot("sigma_position", "m", "GPS position noise (σ, each axis)"),
-        Slot("sigma_velocity", "m/s", "GPS velocity noise (σ, each axis)"),
-        Slot("gps_period", "s", "time between GPS fixes"),
-        Slot("estimator_memory", "s", "time constant the wind estimator forgets over"),
+        Slot("navigation", "—", "NAV_TRUE: the true state (an oracle); NAV_GPS: GNSS fixes"),
+        Slot("sigma_position", "m", "GNSS horizontal position error (σ, each axis)"),
+        Slot("sigma_altitude", "m", "GNSS altitude error (σ)"),
+        Slot("gnss_correlation", "s", "correlation time of the GNSS position error"),
+        Slot("sigma_velocity", "m/s", "GNSS velocity noise (σ, each axis, white)"),
+        Slot("gps_period", "s", "time between GNSS fixes"),
+        Slot("latency", "s", "age of a GNSS fix when it reaches the guidance"),
+        Slot("sigma_heading", "rad", "the heading sensor's noise (σ, each fix)"),
+        Slot("heading_bias", "rad", "… and its bias (σ, one for the drop)"),
+        Slot("agl_range", "m", "a laser altimeter's range: below it the height is its own"),
+        Slot("sigma_agl", "m", "… its noise (σ)"),
         Slot("seed", "—", "the navigation noise's seed, the drop's own"),
+        Slot("est_sigma_wind", "m/s", "the wind estimator's prior: the forecast's error (σ)"),
+        Slot("est_correlation", "m", "… correlated over this height"),
+        Slot("est_sigma_speed", "—", "… and of the airspeed factor on the glide table (σ)"),
+        Slot("est_noise", "m/s", "σ of the airspeed the glide table predicts, fix by fix"),
+        Slot("forecast_step", "m", "height between the forecast's tabulated winds"),
+        Slot("forecast_n", "m/s", "the forecast's wind north, from the ground up", FORECAST_POINTS),
+        Slot("forecast_e", "m/s", "… east", FORECAST_POINTS),
         Slot("final_wind_n", "m/s", "the forecast's wind over the final's heights, north"),
         Slot("final_wind_e", "m/s", "… east"),
         Slot("final_wind_known", "—", "1: plan the final by that wind; 0: by the wind here"),
@@ -132,13 +165,25 @@ GUIDANCE_STATE = Layout(
         Slot("fix_vn", "m/s", "… velocity north"),
         Slot("fix_ve", "m/s", "… velocity east"),
         Slot("fix_vd", "m/s", "… velocity down"),
-        Slot("fix_t", "s", "… its time"),
-        Slot("fixes", "—", "GPS fixes so far (the noise's counter)"),
-        Slot("ls", "—", "the wind estimator's normal equations (3 × 3, then 3)", 12),
-        Slot("spread", "—", "the estimator's weighted sums of cos χ, sin χ and the weight", 3),
-        Slot("wind_n", "m/s", "estimated wind, north"),
-        Slot("wind_e", "m/s", "estimated wind, east"),
-        Slot("wind_ok", "—", "1 once the estimate has its heading spread"),
+        Slot("fix_t", "s", "… the time it was taken (its latency before it arrived)"),
+        Slot("fix_arrived", "s", "… the time it arrived"),
+        Slot("fixes", "—", "GNSS fixes so far (the noise's counter)"),
+        Slot("heading_bias", "rad", "the heading sensor's bias"),
+        Slot("gnss_err", "m", "the GNSS position error, north, east, altitude", 3),
+        Slot(
+            "est",
+            "—",
+            "the wind estimator: forecast error north, east (m/s), the heading sensor's bias (rad)",
+            EST_SIZE,
+        ),
+        Slot("est_p", "—", "… its covariance (3 × 3)", EST_SIZE * EST_SIZE),
+        Slot("est_h", "m", "… the altitude it was last brought to"),
+        Slot("est_updates", "—", "… the fixes it has taken"),
+        Slot("est_steady", "s", "… the time flown straight with the brakes held"),
+        Slot("est_brake", "rad", "… the symmetric brake at the last fix"),
+        Slot("wind_n", "m/s", "estimated wind at the last fix's height, north"),
+        Slot("wind_e", "m/s", "… east"),
+        Slot("wind_ok", "—", "1 once the estimator has started (the forecast its prior)"),
     ),
 )
 GS = GUIDANCE_STATE.index
@@ -230,14 +275,15 @@ def ground_velocity(x):  # pragma: no cover - compiled
 def start_guidance(x, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
     """The guidance state of a drop starting at dynamics state x in a wind (m/s) at its
     height (`start_guidance_at` its position)."""
-    start_guidance_at(x[S6.X], x[S6.Y], wind_n, wind_e, gp, gs)
+    start_guidance_at(x[S6.X], x[S6.Y], -x[S6.Z], wind_n, wind_e, gp, gs)
 
 
 @njit(cache=True)
-def start_guidance_at(n, e, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
-    """The guidance state of a drop starting at (n, e) (m from the target) in a wind (m/s)
-    at its height: the final leg into the wind, or, in calm air, along the line from the
-    start to the target — for any plant."""
+def start_guidance_at(n, e, h, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
+    """The guidance state of a drop starting at (n, e) (m from the target) and altitude h
+    (m MSL) in a wind (m/s) at its height: the final leg into the wind, or, in calm air,
+    along the line from the start to the target, and the wind estimator at its prior —
+    for any plant."""
     for i in range(gs.size):
         gs[i] = 0.0
     gs[GS.PHASE] = UNGUIDED if int(gp[GP.LAW]) == LAW_NONE else HOMING
@@ -246,6 +292,7 @@ def start_guidance_at(n, e, wind_n, wind_e, gp, gs):  # pragma: no cover - compi
     gs[GS.BRAKE_L] = 0.0
     gs[GS.BRAKE_R] = 0.0
     set_final_direction(n, e, wind_n, wind_e, gp, gs, False)
+    start_estimator(h, gp, gs)
 
 
 @njit(cache=True)
@@ -278,6 +325,8 @@ def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compil
         return
     # §8.3's spiral boundary is on the turn in the air: the airspeed times the turn rate
     airspeed = np.hypot(vn - wind_n, ve - wind_e)
+    wind_n_here, wind_e_here = wind_n, wind_e
+    here = np.hypot(wind_n, wind_e)  # the wind where the canopy is (m/s)
     if gp[GP.FINAL_WIND_KNOWN] != 0.0 and (phase == HOMING or phase == LOITER):
         # the final is planned by the wind it will fly in, near the ground (the forecast's),
         # not the wind up here: aloft it can blow from elsewhere, and harder. Within NEAR
@@ -323,6 +372,18 @@ def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compil
     approach = height <= gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * gp[GP.TURN_MARGIN]
     if phase == HOMING:
         target_course = np.arctan2(le - e, ln - n)
+    elif phase == LOITER and np.hypot(n - ln, e - le) > LEASH * gp[GP.HALF_WIDTH]:
+        # blown or wandered off the pattern: back to L before any more S-turns (in a wind
+        # near the airspeed, the S-turns' downwind reversals had carried drops kilometres
+        # from L, and the final that began there fell short)
+        target_course = np.arctan2(le - e, ln - n)
+    elif phase == LOITER and here > STRONG_WIND * airspeed:
+        # in a wind near the airspeed, S-turns across it are blown downwind by the wind less
+        # nothing: the loiter faces the wind here instead, onto the wind line through L,
+        # and holds its ground (in a jet stronger than the canopy it loses the least)
+        cross = -(n - ln) * fe + (e - le) * fn  # right of the final direction, m
+        into_n, into_e = -wind_n_here / here, -wind_e_here / here
+        target_course = np.arctan2(into_e, into_n) - np.arctan2(cross, gp[GP.HALF_WIDTH])
     elif phase == LOITER:
         # S-turns: crosswind legs to either side of the wind line through L, each leaning
         # toward L along the line so that the pattern does not drift off it
@@ -352,10 +413,15 @@ def guide(nav, dt_control, wind_n, wind_e, gp, gs):  # pragma: no cover - compil
             if approach:
                 intercept = min(max(intercept, -INTERCEPT), INTERCEPT)
             target_course = np.arctan2(fe, fn) - intercept
+        elif windy and phase != FLARE and to_target > gp[GP.HALF_WIDTH]:
+            # far past the target along a line the wind has since turned from (the final's
+            # direction is fixed when it starts): back to the target — straight on, the
+            # wind estimate's error of a few degrees had carried drops 2 km beyond it
+            target_course = np.arctan2(-e, -n)
         elif windy or phase == FLARE:
             # past the target into the wind, or flaring: straight on along the final's line.
-            # Turning back to a target overflown lands downwind, and a turn in the flare
-            # lands on one wing
+            # Turning back to a target just overflown lands downwind, and a turn in the
+            # flare lands on one wing
             target_course = np.arctan2(fe, fn)
         steepest = _glide_height(gp, GLIDE_POINTS - 1, along_wind, to_target)
         # a weave only once the turn toward the target is done: a reversal asked in the
@@ -466,39 +532,36 @@ def _actuate(dt_control, asym, sym, gp, gs):  # pragma: no cover - compiled
 def navigate(x, t, gp, gs, nav):  # pragma: no cover - compiled
     """The navigation solution the guidance flies by, into nav (north, east, altitude MSL,
     velocity north, east, down; heading rate): the true state's, or — NAV_GPS — the last
-    GPS fix carried forward at its velocity, with the gyros' true heading rate. A fix
-    (every gps_period, the first at t = 0) also feeds the wind estimator while the canopy
-    homes or loiters unbraked (on the final the glide brakes change its airspeed). The
-    noise is the drop's own: its stream's seed is gp[GP.SEED] (`fly` gives each drop its
-    own)."""
+    GNSS fix carried forward at its velocity, with the gyros' true heading rate; every fix
+    also feeds the wind estimator, with the heading sensor's ψ (`navigate_by`). The noise is
+    the drop's own: its stream's seed is gp[GP.SEED] (`fly` gives each drop its own)."""
     vn, ve, vd = ground_velocity(x)
-    navigate_by(x[S6.X], x[S6.Y], -x[S6.Z], vn, ve, vd, heading_rate(x), t, gp, gs, nav)
+    navigate_by(x[S6.X], x[S6.Y], -x[S6.Z], vn, ve, vd, x[S6.PSI], heading_rate(x), t, gp, gs, nav)
 
 
 @njit(cache=True, inline="always")
-def navigate_by(n, e, h, vn, ve, vd, rate, t, gp, gs, nav):  # pragma: no cover - compiled
+def navigate_by(n, e, h, vn, ve, vd, psi, rate, t, gp, gs, nav):  # pragma: no cover
     """`navigate` for any plant: its true position (m north and east of the target,
-    altitude m MSL), ground velocity (m/s, NED) and heading rate (rad/s) at time t (s)."""
+    altitude m MSL), ground velocity (m/s, NED), heading ψ (rad) and heading rate (rad/s)
+    at time t (s).
+
+    NAV_GPS: a GNSS fix every gps_period — the position a latency old, with a first-order
+    Gauss–Markov error (σ sigma_position, sigma_altitude; correlation time
+    gnss_correlation) and white velocity noise (sigma_velocity) — carried forward from the
+    time it was taken at its velocity; every fix also feeds the wind estimator."""
     nav[6] = rate
     if int(gp[GP.NAVIGATION]) == NAV_TRUE:
         nav[0], nav[1], nav[2] = n, e, h
         nav[3], nav[4], nav[5] = vn, ve, vd
         return
-    if gs[GS.FIXES] == 0.0 or t - gs[GS.FIX_T] >= gp[GP.GPS_PERIOD] - 1e-9:
-        seed = gp[GP.SEED]
-        k = 6.0 * gs[GS.FIXES]
-        sp, sv = gp[GP.SIGMA_POSITION], gp[GP.SIGMA_VELOCITY]
-        gs[GS.FIX_N] = n + sp * normal(seed, k)
-        gs[GS.FIX_E] = e + sp * normal(seed, k + 1)
-        gs[GS.FIX_H] = h + sp * normal(seed, k + 2)
-        gs[GS.FIX_VN] = vn + sv * normal(seed, k + 3)
-        gs[GS.FIX_VE] = ve + sv * normal(seed, k + 4)
-        gs[GS.FIX_VD] = vd + sv * normal(seed, k + 5)
-        gs[GS.FIX_T] = t
-        gs[GS.FIXES] += 1.0
-        # the estimator takes the glide at its one airspeed: not the final's braked glide
-        if gs[GS.PHASE] == HOMING or gs[GS.PHASE] == LOITER:
-            estimate_wind(gs[GS.FIX_VN], gs[GS.FIX_VE], gp[GP.GPS_PERIOD], gp, gs)
+    if gs[GS.FIXES] == 0.0 or t - gs[GS.FIX_ARRIVED] >= gp[GP.GPS_PERIOD] - 1e-9:
+        _take_fix(n, e, h, vn, ve, vd, t, gp, gs)
+        # the heading sensor's ψ: a bias of its own for the drop, and noise
+        k = 9.0 * gs[GS.FIXES]
+        if gs[GS.FIXES] == 1.0:
+            gs[GS.HEADING_BIAS] = gp[GP.HEADING_BIAS] * normal(gp[GP.SEED], k + 7)
+        heading = psi + gs[GS.HEADING_BIAS] + gp[GP.SIGMA_HEADING] * normal(gp[GP.SEED], k + 8)
+        estimate_wind(gs[GS.FIX_VN], gs[GS.FIX_VE], gs[GS.FIX_H], heading, rate, gp, gs)
     age = t - gs[GS.FIX_T]
     nav[0] = gs[GS.FIX_N] + gs[GS.FIX_VN] * age
     nav[1] = gs[GS.FIX_E] + gs[GS.FIX_VE] * age
@@ -506,48 +569,191 @@ def navigate_by(n, e, h, vn, ve, vd, rate, t, gp, gs, nav):  # pragma: no cover 
     nav[3], nav[4], nav[5] = gs[GS.FIX_VN], gs[GS.FIX_VE], gs[GS.FIX_VD]
 
 
-@njit(cache=True)
-def estimate_wind(vn, ve, dt, gp, gs):  # pragma: no cover - compiled
-    """Feed one ground velocity (m/s) to the wind estimator: at a constant airspeed V_a,
-    |v_g − W| = V_a, so |v_g|² = 2 W·v_g + (V_a² − |W|²), linear in (W_n, W_e, c); least
-    squares over the fixes, forgetting over estimator_memory s. The estimate (GS.WIND_N,
-    GS.WIND_E) is used once the courses seen are spread (SPREAD_NEEDED)."""
-    keep = np.exp(-dt / gp[GP.ESTIMATOR_MEMORY])
-    row = (2.0 * vn, 2.0 * ve, 1.0)
-    y = vn * vn + ve * ve
+@njit(cache=True, inline="always")
+def _take_fix(n, e, h, vn, ve, vd, t, gp, gs):  # pragma: no cover - compiled
+    """A GNSS fix arriving at t: the state `latency` s before (extrapolated back at the
+    present velocity) plus the receiver's errors, from the drop's own counter-based noise."""
+    seed = gp[GP.SEED]
+    k = 9.0 * gs[GS.FIXES]
+    first = gs[GS.FIXES] == 0.0
+    tau = gp[GP.GNSS_CORRELATION]
+    rho = 0.0 if first or tau <= 0.0 else np.exp(-gp[GP.GPS_PERIOD] / tau)
+    keep = np.sqrt(1.0 - rho * rho)
+    sigma = (gp[GP.SIGMA_POSITION], gp[GP.SIGMA_POSITION], gp[GP.SIGMA_ALTITUDE])
     for i in range(3):
-        for k in range(3):
-            gs[GS.LS + 3 * i + k] = keep * gs[GS.LS + 3 * i + k] + row[i] * row[k]
-        gs[GS.LS + 9 + i] = keep * gs[GS.LS + 9 + i] + row[i] * y
-    speed = np.hypot(vn, ve)
-    if speed > 0.1:
-        gs[GS.SPREAD] = keep * gs[GS.SPREAD] + vn / speed
-        gs[GS.SPREAD + 1] = keep * gs[GS.SPREAD + 1] + ve / speed
-        gs[GS.SPREAD + 2] = keep * gs[GS.SPREAD + 2] + 1.0
-    weight = gs[GS.SPREAD + 2]
-    if weight <= 0.0:
-        return
-    resultant = np.hypot(gs[GS.SPREAD], gs[GS.SPREAD + 1]) / weight
-    if resultant >= SPREAD_NEEDED:
-        return
-    a = gs[GS.LS : GS.LS + 9].reshape(3, 3)
-    det = np.linalg.det(a)
-    if abs(det) < 1e-12 * (abs(a[0, 0] * a[1, 1] * a[2, 2]) + 1e-300):
-        return
-    sol = np.linalg.solve(a, gs[GS.LS + 9 : GS.LS + 12])
-    gs[GS.WIND_N], gs[GS.WIND_E] = sol[0], sol[1]
+        gs[GS.GNSS_ERR + i] = rho * gs[GS.GNSS_ERR + i] + keep * sigma[i] * normal(seed, k + i)
+    late = gp[GP.LATENCY]
+    sv = gp[GP.SIGMA_VELOCITY]
+    gs[GS.FIX_N] = n - vn * late + gs[GS.GNSS_ERR]
+    gs[GS.FIX_E] = e - ve * late + gs[GS.GNSS_ERR + 1]
+    gs[GS.FIX_H] = h + vd * late + gs[GS.GNSS_ERR + 2]
+    # near the ground the height is the laser altimeter's (the payload's above the ground):
+    # GNSS's altitude error, some metres, is the whole of a small canopy's flare height
+    payload = h - gp[GP.GROUND] - gp[GP.REACH]
+    if payload < gp[GP.AGL_RANGE]:
+        gs[GS.FIX_H] = h + vd * late + gp[GP.SIGMA_AGL] * normal(seed, k + 6)
+    gs[GS.FIX_VN] = vn + sv * normal(seed, k + 3)
+    gs[GS.FIX_VE] = ve + sv * normal(seed, k + 4)
+    gs[GS.FIX_VD] = vd + sv * normal(seed, k + 5)
+    gs[GS.FIX_T] = t - late
+    gs[GS.FIX_ARRIVED] = t
+    gs[GS.FIXES] += 1.0
+
+
+@njit(cache=True, inline="always")
+def forecast_at(gp, altitude):  # pragma: no cover - compiled
+    """The forecast's horizontal wind (m/s, north, east) the guidance was given, at
+    `altitude` (m MSL): linear between its tabulated heights, held beyond them."""
+    step = gp[GP.FORECAST_STEP]
+    if step <= 0.0:
+        return 0.0, 0.0
+    f = min(max((altitude - gp[GP.GROUND]) / step, 0.0), FORECAST_POINTS - 1.0)
+    k = min(int(f), FORECAST_POINTS - 2)
+    f -= k
+    wn = (1.0 - f) * gp[GP.FORECAST_N + k] + f * gp[GP.FORECAST_N + k + 1]
+    we = (1.0 - f) * gp[GP.FORECAST_E + k] + f * gp[GP.FORECAST_E + k + 1]
+    return wn, we
+
+
+@njit(cache=True)
+def start_estimator(h, gp, gs):  # pragma: no cover - compiled
+    """The wind estimator at altitude h (m MSL) before its first fix: the forecast's wind,
+    its error of σ est_sigma_wind, the heading sensor unbiased (σ heading_bias)."""
+    for i in range(EST_SIZE):
+        gs[GS.EST + i] = 0.0
+    for i in range(EST_SIZE * EST_SIZE):
+        gs[GS.EST_P + i] = 0.0
+    prior = (
+        gp[GP.EST_SIGMA_WIND] ** 2,
+        gp[GP.EST_SIGMA_WIND] ** 2,
+        max(gp[GP.HEADING_BIAS], 1e-4) ** 2,
+    )
+    for i in range(EST_SIZE):
+        gs[GS.EST_P + (EST_SIZE + 1) * i] = prior[i]
+    gs[GS.EST_H] = h
+    gs[GS.EST_UPDATES] = 0.0
+    wn, we = forecast_at(gp, h)
+    gs[GS.WIND_N], gs[GS.WIND_E] = wn, we
     gs[GS.WIND_OK] = 1.0
 
 
+@njit(cache=True, inline="always")
+def glide_airspeed(gp, brake, altitude):  # pragma: no cover - compiled
+    """The horizontal airspeed (m/s) the glide table gives at symmetric deflection `brake`
+    (rad; linear between its brakes) at `altitude` (m MSL): GLIDE_U times AIR_RATIO."""
+    step = gp[GP.GLIDE_BRAKE] / (GLIDE_POINTS - 1)
+    if step <= 0.0:
+        u = gp[GP.GLIDE_U]
+    else:
+        f = min(max(brake / step, 0.0), GLIDE_POINTS - 1.0)
+        k = min(int(f), GLIDE_POINTS - 2)
+        f -= k
+        u = (1.0 - f) * gp[GP.GLIDE_U + k] + f * gp[GP.GLIDE_U + k + 1]
+    return u * air_ratio(gp, altitude)
+
+
 @njit(cache=True)
-def guidance_wind(wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
-    """The wind the guidance flies by: the true one (NAV_TRUE), or the estimate once it
-    has its spread and calm air until then (NAV_GPS)."""
+def estimate_wind(vn, ve, h, heading, rate, gp, gs):  # pragma: no cover - compiled
+    """Feed one GNSS fix — ground velocity (m/s), altitude h (m MSL) — and the heading
+    sensor's ψ_m (rad) to the wind estimator, a Kalman filter (extended in the bias) over
+    x = (e_n, e_e, β): the wind is the forecast's plus the error (e_n, e_e); the air
+    velocity is the glide table's horizontal airspeed at the brakes set (`glide_airspeed`:
+    its dependence on the symmetric brake, in the air at h) along the heading ψ_m − β, β
+    the heading sensor's bias:
+
+        v_g = F(h) + e + V(brake, h)·(cos(ψ_m − β), sin(ψ_m − β)) + noise
+
+    (noise: along the heading, est_noise and the glide table's error, est_sigma_speed of
+    V; across it, est_noise and the heading's noise times V). The bias is a state because
+    it is not noise: its steady error across the heading is a wind error that turns with
+    the canopy, which the S-turns tell apart from the wind's.
+    Between fixes the error is carried down as the forecast's error is modelled, a
+    Gauss–Markov process in height (σ est_sigma_wind, correlated over est_correlation m).
+    A fix is taken only once the canopy has flown EST_SETTLE s straight (EST_STRAIGHT) with
+    its brakes even (EST_ASYM), held (EST_BRAKE_STEP) and within the glide table, and it is
+    gated at EST_GATE σ. The estimate at h goes to
+    GS.WIND_N, GS.WIND_E."""
+    m = EST_SIZE
+    p = gs[GS.EST_P : GS.EST_P + m * m]
+    x = gs[GS.EST : GS.EST + m]
+    # carried down from the last fix's height: the forecast's error decorrelates with height
+    rho = np.exp(-abs(h - gs[GS.EST_H]) / gp[GP.EST_CORRELATION])
+    fresh = gp[GP.EST_SIGMA_WIND] ** 2 * (1.0 - rho * rho)
+    x[0] *= rho
+    x[1] *= rho
+    for i in range(m):
+        for k in range(m):
+            p[m * i + k] *= (rho if i < 2 else 1.0) * (rho if k < 2 else 1.0)
+    p[0] += fresh
+    p[m + 1] += fresh
+    gs[GS.EST_H] = h
+    fn, fe = forecast_at(gp, h)
+    brake_l, brake_r = gs[GS.BRAKE_L], gs[GS.BRAKE_R]
+    sym = min(brake_l, brake_r)
+    steady = (
+        abs(rate) < EST_STRAIGHT
+        and abs(brake_r - brake_l) < EST_ASYM
+        and abs(sym - gs[GS.EST_BRAKE]) < EST_BRAKE_STEP
+        and sym <= gp[GP.GLIDE_BRAKE] + 1e-9
+        and gs[GS.PHASE] != FLARE
+    )
+    # the time flown steady so far: out of a turn or a change of brakes the canopy takes
+    # some seconds to settle to the glide the table gives (1 m/s slow and 1.5° off its
+    # heading, in the standard system's S-turns)
+    gs[GS.EST_STEADY] = gs[GS.EST_STEADY] + gp[GP.GPS_PERIOD] if steady else 0.0
+    gs[GS.EST_BRAKE] = sym
+    usable = gs[GS.EST_STEADY] >= EST_SETTLE - 1e-9
+    speed = glide_airspeed(gp, sym, h)
+    if usable and speed > 1.0:
+        c, s = np.cos(heading - x[2]), np.sin(heading - x[2])
+        # the measurement's rows ∂v_g/∂x, north and east, and its innovation
+        h0 = np.array((1.0, 0.0, speed * s))
+        h1 = np.array((0.0, 1.0, -speed * c))
+        y0 = vn - (fn + x[0] + speed * c)
+        y1 = ve - (fe + x[1] + speed * s)
+        # its noise: the airspeed model's along ψ; across it, with the heading's noise too
+        common = gp[GP.EST_NOISE] ** 2 + gp[GP.SIGMA_VELOCITY] ** 2
+        along = common + (gp[GP.EST_SIGMA_SPEED] * speed) ** 2
+        across = common + (speed * gp[GP.SIGMA_HEADING]) ** 2
+        ph0, ph1 = np.zeros(m), np.zeros(m)  # P Hᵀ
+        for i in range(m):
+            for k in range(m):
+                ph0[i] += p[m * i + k] * h0[k]
+                ph1[i] += p[m * i + k] * h1[k]
+        s00 = along * c * c + across * s * s
+        s01 = (along - across) * c * s
+        s11 = along * s * s + across * c * c
+        for k in range(m):
+            s00 += h0[k] * ph0[k]
+            s01 += h0[k] * ph1[k]
+            s11 += h1[k] * ph1[k]
+        det = s00 * s11 - s01 * s01
+        if det > 0.0:
+            i00, i01, i11 = s11 / det, -s01 / det, s00 / det  # S⁻¹
+            mahalanobis = y0 * (i00 * y0 + i01 * y1) + y1 * (i01 * y0 + i11 * y1)
+            if mahalanobis <= EST_GATE * EST_GATE:
+                # K = P Hᵀ S⁻¹; x += K y; P −= K (P Hᵀ)ᵀ
+                for i in range(m):
+                    k0 = ph0[i] * i00 + ph1[i] * i01
+                    k1 = ph0[i] * i01 + ph1[i] * i11
+                    x[i] += k0 * y0 + k1 * y1
+                    for k in range(m):
+                        p[m * i + k] -= k0 * ph0[k] + k1 * ph1[k]
+                gs[GS.EST_UPDATES] += 1.0
+    gs[GS.WIND_N], gs[GS.WIND_E] = fn + x[0], fe + x[1]
+
+
+@njit(cache=True)
+def guidance_wind(altitude, wind_n, wind_e, gp, gs):  # pragma: no cover - compiled
+    """The wind the guidance flies by at `altitude` (m MSL, its navigation's): the true
+    one (wind_n, wind_e: NAV_TRUE, the oracle), or the forecast's plus the estimator's
+    error (NAV_GPS: the true wind is not read)."""
     if int(gp[GP.NAVIGATION]) == NAV_TRUE:
         return wind_n, wind_e
-    if gs[GS.WIND_OK] != 0.0:
-        return gs[GS.WIND_N], gs[GS.WIND_E]
-    return 0.0, 0.0
+    fn, fe = forecast_at(gp, altitude)
+    # the error as it was at the last fix's height, carried to this one
+    rho = np.exp(-abs(altitude - gs[GS.EST_H]) / gp[GP.EST_CORRELATION])
+    return fn + rho * gs[GS.EST], fe + rho * gs[GS.EST + 1]
 
 
 keep_cache_current(globals())

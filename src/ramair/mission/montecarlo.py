@@ -47,6 +47,10 @@ OUTCOME_COLUMNS = (
 )
 
 
+#: The most drops a study flies: about 70 minutes on two cores in the 6-DOF (streamed and
+#: resumable), and 200 MB of rows; 10,000,000 were once allowed, some 8 hours and 3.7 GB.
+MAX_DROPS = 100_000
+
 #: The plants a study flies: the rigid 6-DOF, the two-body 9-DOF, the kinematic glider.
 PLANTS = ("6dof", "9dof", "reduced")
 
@@ -100,6 +104,7 @@ class Study:
             f"# mission_hash = {self.mission.inputs_hash}",
             f"# root_seed = {self.seed}",
             f"# plant = {self.plant}",
+            f"# navigation = {self.mission.guidance.navigation}",
         ]
 
     def fly(self, indices) -> list[dict]:
@@ -264,8 +269,8 @@ def run(study: Study, n: int, path: Path, progress=None, client=None) -> list[di
     rows appended as it lands; return all n rows in index order. progress(rows): called
     after each chunk with every row so far. client: a dask.distributed Client to fly the
     chunks on its cluster (default: here, on the local cores); the rows are the same."""
-    if isinstance(n, bool) or int(n) != n or not 1 <= n <= 10_000_000:
-        raise InputError("-n", n, "must be a whole number from 1 to 10,000,000")
+    if isinstance(n, bool) or int(n) != n or not 1 <= n <= MAX_DROPS:
+        raise InputError("-n", n, f"must be a whole number from 1 to {MAX_DROPS:,}")
     rows = read_rows(path, study)
     have = {r["index"] for r in rows}
     missing = [k for k in range(int(n)) if k not in have]
@@ -296,9 +301,15 @@ def _cell(value):
 # --- what the drops add up to -----------------------------------------------------------
 
 
-def _mean(rows: list[dict], key: str) -> float:
-    """The mean of a column over rows (NaN over none)."""
-    return float(np.mean([r[key] for r in rows])) if rows else math.nan
+def _mean(rows: list[dict], key: str) -> float | None:
+    """The mean of a column over rows (None over none: not applicable)."""
+    return float(np.mean([r[key] for r in rows])) if rows else None
+
+
+def _reached(value: float) -> float | None:
+    """A percentile of the misses, or None where it lies among the drops that did not land
+    (they count as misses beyond any circle): no finite radius holds that share."""
+    return float(value) if math.isfinite(value) else None
 
 
 @dataclass(frozen=True)
@@ -308,21 +319,26 @@ class Accuracy:
     the fraction within 100 m, the mean point of impact's offset (m), the mean touchdown
     speeds (m/s), the fraction landing within 30° of into the wind where it blows above
     2 m/s, the mean flight time (s), and how many drops turned past §8.3's spiral boundary
-    (u·r > 4 m/s²) for more than 10 s at a time."""
+    (u·r > 4 m/s²) for more than 10 s at a time.
+
+    Drops that did not land count as misses beyond every circle: a CEP whose share of the
+    drops did not land is None, as is what no landing defines (the mean point of impact,
+    the touchdown speeds) and "into the wind" where no drop landed in a wind (calm air: not
+    applicable)."""
 
     n: int
     landed: int
-    cep50: float
-    cep50_interval: tuple[float, float]
-    cep90: float
-    cep90_interval: tuple[float, float]
+    cep50: float | None  # None: more than half the drops did not land
+    cep50_interval: tuple[float | None, float | None]
+    cep90: float | None  # None: more than a tenth did not land
+    cep90_interval: tuple[float | None, float | None]
     within_100m: float
-    mpi_north: float
-    mpi_east: float
-    touchdown_w: float
-    touchdown_u: float
-    into_wind: float
-    time: float
+    mpi_north: float | None  # None: no drop landed
+    mpi_east: float | None
+    touchdown_w: float | None
+    touchdown_u: float | None
+    into_wind: float | None  # None: not applicable, no landing in a wind over 2 m/s
+    time: float | None
     spiral_exceedances: int = 0
 
     QUANTITIES: ClassVar[tuple[Quantity, ...]] = (
@@ -353,21 +369,23 @@ class Accuracy:
         def interval(q):
             values = np.percentile(resampled, q, axis=1, method="inverted_cdf")
             return tuple(
-                float(v) for v in np.percentile(values, [2.5, 97.5], method="inverted_cdf")
+                _reached(v) for v in np.percentile(values, [2.5, 97.5], method="inverted_cdf")
             )
 
+        # "into the wind" is judged where there is a wind to land into: in calm air (no
+        # landing in a surface wind over 2 m/s) it does not apply
         windy = [r for r in landed if r["surface_wind_m_s"] > 2.0]
         into = (
             float(np.mean([abs(r["heading_to_wind_deg"]) <= 30.0 for r in windy]))
             if windy
-            else math.nan
+            else None
         )
         return cls(
             n=len(rows),
             landed=len(landed),
-            cep50=float(np.percentile(every, 50, method="inverted_cdf")),
+            cep50=_reached(np.percentile(every, 50, method="inverted_cdf")),
             cep50_interval=interval(50),
-            cep90=float(np.percentile(every, 90, method="inverted_cdf")),
+            cep90=_reached(np.percentile(every, 90, method="inverted_cdf")),
             cep90_interval=interval(90),
             within_100m=float(np.mean(every <= 100.0)),
             mpi_north=_mean(landed, "north_m"),
@@ -388,7 +406,9 @@ class Accuracy:
             "cep90_m": self.cep90,
             "cep90_interval_m": list(self.cep90_interval),
             "within_100m": self.within_100m,
-            "mpi_offset_m": float(math.hypot(self.mpi_north, self.mpi_east)),
+            "mpi_offset_m": (
+                None if self.mpi_north is None else float(math.hypot(self.mpi_north, self.mpi_east))
+            ),
             "mpi_north_m": self.mpi_north,
             "mpi_east_m": self.mpi_east,
             "touchdown_w_mean": self.touchdown_w,

@@ -145,7 +145,7 @@ def _fly_reduced_one(
     if scale > 0.0:
         start_turbulence(turb_seed[j], tz)
     guided = int(gpj[GP.LAW]) != LAW_NONE
-    start_guidance_at(x[N_], x[E_], 0.0, 0.0, gpj, gsj)  # the final leg from the line flown
+    start_guidance_at(x[N_], x[E_], x[H_], 0.0, 0.0, gpj, gsj)  # the final leg from the line flown
     gsj[GS.BRAKE_L], gsj[GS.BRAKE_R] = brakes[j, 0], brakes[j, 1]
     ground = gpj[GP.GROUND] + gpj[GP.REACH]  # the canopy's altitude at touchdown
     fast, lag_fast, lag_slow = rpj[RP.TURN_FAST], rpj[RP.TURN_LAG_FAST], rpj[RP.TURN_LAG]
@@ -193,8 +193,8 @@ def _fly_reduced_one(
             else:
                 beyond = 0.0
             if guided:
-                navigate_by(x[N_], x[E_], x[H_], vn, ve, vd, r, t, gpj, gsj, nav)
-                wn, we = guidance_wind(wv[0], wv[1], gpj, gsj)
+                navigate_by(x[N_], x[E_], x[H_], vn, ve, vd, x[PSI_], r, t, gpj, gsj, nav)
+                wn, we = guidance_wind(nav[2], wv[0], wv[1], gpj, gsj)
                 guide(nav, substeps * dt, wn, we, gpj, gsj)
         h0 = x[H_]
         x[N_] += vn * dt

@@ -24,6 +24,10 @@ CONTROL_KEYS = frozenset(
 #: none — the brakes left alone from release to the ground, an unguided drop.
 LAWS = ("phased", "homing", "none")
 
+#: `[navigation] source`: GNSS fixes and the onboard wind estimator (what a canopy has), or
+#: the true state and the true wind at the canopy — an oracle, said so in every output.
+NAVIGATION_SOURCES = ("gps", "true")
+
 #: The final leg's default length in seconds of the unbraked glide (s): long enough for the
 #: glide control's brakes to move the landing by more than an S-turn's quantum of height.
 FINAL_TIME = 45.0
@@ -52,11 +56,26 @@ class GuidanceSettings:
     turn_margin: float = 8.0
     calm_wind: float = 0.5
     glide_brake: float = 0.5  # of full brakes: the final's glide control's range
-    navigation: str = "true"  # or "gps": GPS-like fixes and a wind estimator ([navigation])
-    sigma_position: float = 3.0
-    sigma_velocity: float = 0.1
-    gps_period: float = 0.2
-    estimator_memory: float = 60.0
+    # [navigation]: "gps" (GNSS fixes and the onboard wind estimator, the default) or
+    # "true" (the oracle: the true state and the true wind at the canopy). The GNSS model's
+    # defaults are a single-frequency receiver of the u-blox M8 class (docs/guidance.md)
+    navigation: str = "gps"
+    sigma_position: float = 2.1  # m, each horizontal axis: 2.5 m CEP
+    sigma_altitude: float = 4.0  # m
+    gnss_correlation: float = 300.0  # s
+    sigma_velocity: float = 0.05  # m/s
+    gps_period: float = 0.2  # s: 5 Hz
+    latency: float = 0.1  # s
+    # an AHRS heading of the VectorNav VN-100 class: 2° RMS, as a bias and noise
+    sigma_heading: float = math.radians(1.5)
+    heading_bias: float = math.radians(1.5)
+    agl_range: float = 100.0  # m: a laser altimeter of the LightWare SF11 class
+    sigma_agl: float = 0.1  # m
+    # the wind estimator's prior: the forecast's error, and the glide table's airspeed
+    est_sigma_wind: float = 2.0  # m/s, each horizontal component
+    est_correlation: float = 1000.0  # m of height
+    est_sigma_speed: float = 0.05  # of the glide table's airspeed
+    est_noise: float = 0.5  # m/s
     seed: int = 0
 
     #: (field, file key, low, high, unit): the file's limits.
@@ -86,9 +105,19 @@ class GuidanceSettings:
     #: The `[navigation]` table: (field, key, low, high, unit), beside `source`.
     NAVIGATION: ClassVar[tuple] = (
         ("sigma_position", "sigma_position_m", 0.0, 100.0, "m"),
+        ("sigma_altitude", "sigma_altitude_m", 0.0, 200.0, "m"),
+        ("gnss_correlation", "correlation_s", 0.0, 36000.0, "s"),
         ("sigma_velocity", "sigma_velocity_m_s", 0.0, 10.0, "m/s"),
         ("gps_period", "period_s", 0.02, 10.0, "s"),
-        ("estimator_memory", "memory_s", 1.0, 3600.0, "s"),
+        ("latency", "latency_s", 0.0, 2.0, "s"),
+        ("sigma_heading", "sigma_heading_deg", 0.0, 30.0, "deg"),
+        ("heading_bias", "heading_bias_deg", 0.0, 30.0, "deg"),
+        ("agl_range", "altimeter_range_m", 0.0, 500.0, "m"),
+        ("sigma_agl", "sigma_altimeter_m", 0.0, 10.0, "m"),
+        ("est_sigma_wind", "wind_sigma_m_s", 0.1, 50.0, "m/s"),
+        ("est_correlation", "wind_correlation_m", 10.0, 100000.0, "m"),
+        ("est_sigma_speed", "airspeed_sigma_fraction", 0.0, 0.5, ""),
+        ("est_noise", "airspeed_noise_m_s", 0.01, 10.0, "m/s"),
         ("seed", "seed", 0, 2**31 - 1, ""),
     )
 
@@ -117,9 +146,13 @@ class GuidanceSettings:
         if navigation is not None and not isinstance(navigation, dict):
             raise InputError("navigation", navigation, "must be a table ([navigation])")
         navigation = dict(navigation or {})  # a copy: `source` is taken out of it
-        source = navigation.pop("source", "true")
-        if source not in ("true", "gps"):
-            raise InputError("navigation.source", source, "must be true or gps")
+        source = navigation.pop("source", cls.navigation)
+        if source not in NAVIGATION_SOURCES:
+            raise InputError(
+                "navigation.source",
+                source,
+                "must be gps (GNSS and the wind estimator) or true (the oracle)",
+            )
         values["navigation"] = source
         nav_keys = {key: (name, low, high, unit) for name, key, low, high, unit in cls.NAVIGATION}
         check_keys(navigation, set(nav_keys), "navigation")
@@ -138,7 +171,7 @@ class GuidanceSettings:
 
     @classmethod
     def _values(cls, table: dict, where: str, keys: dict) -> dict:
-        return limited_values(table, where, keys, cls.DEGREES)
+        return limited_values(table, where, keys, cls.DEGREES | {"sigma_heading", "heading_bias"})
 
 
 def limited_values(table: dict, where: str, keys: dict, degrees=frozenset()) -> dict:

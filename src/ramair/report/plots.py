@@ -330,21 +330,27 @@ def montecarlo_figure(rows: list[dict], accuracy, title: str = ""):
         (accuracy.cep50, "CEP50", "C2"),
         (accuracy.cep90, "CEP90", "C3"),
     ):
-        if np.isfinite(radius):
+        if radius is not None:
             ax.plot(radius * np.sin(circle), radius * np.cos(circle), color=color,
                     label=f"{name} {radius:.0f} m")  # fmt: skip
     ax.plot(0, 0, "kx", ms=10, mew=2, label="target")
-    ax.plot(accuracy.mpi_east, accuracy.mpi_north, "+", color="C1", ms=12, mew=2,
-            label="mean point of impact")  # fmt: skip
+    if accuracy.mpi_north is not None:
+        ax.plot(accuracy.mpi_east, accuracy.mpi_north, "+", color="C1", ms=12, mew=2,
+                label="mean point of impact")  # fmt: skip
     ax.set_xlabel("east of the target (m)")
     ax.set_ylabel("north of the target (m)")
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper right")
-    ax.set_title(f"landing points — {accuracy.within_100m:.0%} within 100 m", fontsize=10)
+    lost = accuracy.n - accuracy.landed
+    ax.set_title(
+        f"landing points — {accuracy.within_100m:.0%} within 100 m"
+        + (f"; {lost} of {accuracy.n} did not land" if lost else ""),
+        fontsize=10,
+    )
     hx.hist(miss, bins=max(10, min(60, len(miss) // 10)), color="C0", alpha=0.8)
     for radius, name, color in ((accuracy.cep50, "CEP50", "C2"), (accuracy.cep90, "CEP90", "C3")):
-        if np.isfinite(radius):
+        if radius is not None:
             hx.axvline(radius, color=color, label=f"{name} {radius:.0f} m")
     hx.set_xlabel("miss distance (m)")
     hx.set_ylabel("drops")

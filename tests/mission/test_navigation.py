@@ -1,0 +1,209 @@
+"""GNSS navigation and the onboard wind estimator (`ramair.mission.guidance`), called from
+Python on decisions a reader can check: the filter recovers a wind error and the heading
+sensor's bias from fixes of known truth, holds still when the fixes say nothing (turns, the
+flare, asymmetric brakes, the seconds after a turn), gates an outlier, forgets with height
+as the forecast's error is modelled, and the guidance's wind never reads the true air; the
+GNSS error's statistics, latency and the laser altimeter near the ground."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ramair.dynamics.protocol import build_model
+from ramair.environment import Environment
+from ramair.mission.flight import guidance_params
+from ramair.mission.guidance import (
+    EST_SETTLE,
+    FLARE,
+    GP,
+    GS,
+    GUIDANCE_STATE,
+    HOMING,
+    estimate_wind,
+    forecast_at,
+    glide_airspeed,
+    guidance_wind,
+    navigate_by,
+    start_estimator,
+)
+from ramair.mission.settings import GuidanceSettings
+from ramair.system import load_system
+from ramair.wind import WindProfile
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+H = 3000.0  # m: where the fixes are taken
+FORECAST = np.array([3.0, 4.0])  # m/s, north and east, at every height
+ERROR = np.array([1.5, -1.0])  # m/s: the true wind less the forecast's
+
+
+@pytest.fixture(scope="module")
+def gp():
+    system = load_system(EXAMPLES / "standard-300m2.toml")
+    model = build_model(system, "6dof", H, environment=Environment(ground=0.0))
+    v = [*FORECAST, 0.0]
+    forecast = WindProfile(np.array([-100.0, 20_000.0]), np.array([v, v]))
+    return guidance_params(model, GuidanceSettings(), 0.0, forecast=forecast)
+
+
+def _state(gp, h=H):
+    gs = np.zeros(GUIDANCE_STATE.size)
+    gs[GS.PHASE] = HOMING
+    start_estimator(h, gp, gs)
+    return gs
+
+
+def _fix(gp, gs, psi, bias=0.0, noise=0.0, h=H, rate=0.0, error=ERROR, rng=None):
+    """One fix of a canopy gliding straight at heading ψ in the forecast's wind plus
+    `error`; the heading sensor reads ψ + bias + noise·ξ."""
+    v = glide_airspeed(gp, 0.0, h)
+    vn = FORECAST[0] + error[0] + v * math.cos(psi)
+    ve = FORECAST[1] + error[1] + v * math.sin(psi)
+    xi = rng.standard_normal() if rng is not None else 0.0
+    estimate_wind(vn, ve, h, psi + bias + noise * xi, rate, gp, gs)
+
+
+def _error(gs):
+    return np.array([gs[GS.EST], gs[GS.EST + 1]])
+
+
+def test_the_forecast_is_the_prior(gp):
+    """Before any fix the estimate is the forecast's wind, its error's σ est_sigma_wind."""
+    gs = _state(gp)
+    assert (gs[GS.WIND_N], gs[GS.WIND_E]) == pytest.approx(tuple(FORECAST))
+    assert forecast_at(gp, 5000.0) == pytest.approx(tuple(FORECAST))
+    p = gs[GS.EST_P : GS.EST_P + 9].reshape(3, 3)
+    assert p[0, 0] == p[1, 1] == pytest.approx(gp[GP.EST_SIGMA_WIND] ** 2)
+
+
+def test_a_wind_error_is_found_from_exact_fixes(gp):
+    """Exact fixes on two headings, each flown past the settling time: the forecast's
+    error (1.5, −1) m/s is recovered to 0.05 m/s, and the sensor bias stays 0."""
+    gs = _state(gp)
+    for k in range(600):
+        _fix(gp, gs, 0.3 if (k // 150) % 2 == 0 else 1.9)
+    assert _error(gs) == pytest.approx(ERROR, abs=0.05)
+    assert abs(gs[GS.EST + 2]) < math.radians(0.1)
+    assert gs[GS.WIND_N] == pytest.approx(FORECAST[0] + ERROR[0], abs=0.05)
+
+
+def test_the_heading_bias_is_told_from_the_wind_by_turning(gp):
+    """A 3° bias of the heading sensor: on one heading it cannot be told from a wind error
+    across it; flown on legs 90° apart it is — bias to 0.3°, the wind to 0.2 m/s."""
+    gs = _state(gp)
+    bias = math.radians(3.0)
+    for k in range(1200):
+        _fix(gp, gs, 0.3 + (math.pi / 2) * ((k // 100) % 2), bias=bias)
+    assert gs[GS.EST + 2] == pytest.approx(bias, abs=math.radians(0.3))
+    assert _error(gs) == pytest.approx(ERROR, abs=0.2)
+
+
+def test_heading_noise_on_a_straight_leg_does_not_drive_the_estimate_away(gp):
+    """2,000 fixes on one heading with 1.5° of noise: the estimate stays within 0.3 m/s of
+    the truth. (A filter that also estimated a factor on the airspeed went to no airspeed
+    and all wind — it fits every noisy fix — and 16 m/s off.)"""
+    gs = _state(gp)
+    rng = np.random.default_rng(3)
+    for _ in range(2000):
+        _fix(gp, gs, 3.85, noise=math.radians(1.5), rng=rng)
+    assert np.hypot(*(_error(gs) - ERROR)) < 0.3
+
+
+@pytest.mark.parametrize(
+    "condition", ["turning", "asymmetric brakes", "flare", "settling after a turn"]
+)
+def test_no_fix_is_taken_when_the_glide_table_does_not_hold(gp, condition):
+    """In a turn, with the brakes uneven, in the flare, or in the settling seconds after a
+    turn, the fix is not taken: the estimate and its covariance stay the prior's."""
+    gs = _state(gp)
+    rate = 0.0
+    if condition == "turning":
+        rate = math.radians(5.0)
+    elif condition == "asymmetric brakes":
+        gs[GS.BRAKE_R] = math.radians(10.0)
+    elif condition == "flare":
+        gs[GS.PHASE] = FLARE
+    fixes = round(EST_SETTLE / gp[GP.GPS_PERIOD]) - 1  # just short of settled
+    for _ in range(fixes if condition == "settling after a turn" else 200):
+        _fix(gp, gs, 0.3, rate=rate)
+    assert gs[GS.EST_UPDATES] == 0.0
+    assert _error(gs) == pytest.approx((0.0, 0.0))
+    if condition == "settling after a turn":
+        _fix(gp, gs, 0.3)  # settled: taken
+        assert gs[GS.EST_UPDATES] == 1.0
+
+
+def test_an_outlier_fix_is_gated(gp):
+    """A fix 30 m/s off what the filter expects (a GNSS velocity glitch) is refused."""
+    gs = _state(gp)
+    for _ in range(100):
+        _fix(gp, gs, 0.3)
+    before, updates = _error(gs), gs[GS.EST_UPDATES]
+    _fix(gp, gs, 0.3, error=ERROR + np.array([30.0, 0.0]))
+    assert gs[GS.EST_UPDATES] == updates
+    assert _error(gs) == pytest.approx(before)
+
+
+def test_the_error_is_forgotten_with_height(gp):
+    """The forecast's error is a Gauss–Markov process in height: carried down one
+    correlation length without a usable fix, the estimated error shrinks by 1/e and its
+    variance grows back toward the prior's."""
+    gs = _state(gp)
+    for k in range(600):
+        _fix(gp, gs, 0.3 if (k // 150) % 2 == 0 else 1.9)
+    found = _error(gs)
+    lower = H - gp[GP.EST_CORRELATION]
+    _fix(gp, gs, 0.3, h=lower, rate=1.0)  # a turn: carried down, not taken
+    assert _error(gs) == pytest.approx(found * math.exp(-1.0), rel=1e-9)
+    p = gs[GS.EST_P : GS.EST_P + 9].reshape(3, 3)
+    assert p[0, 0] > 0.8 * gp[GP.EST_SIGMA_WIND] ** 2 * (1 - math.exp(-2.0))
+    # and the guidance's wind between fixes is the forecast plus the error carried there
+    n, e = guidance_wind(lower - 500.0, np.nan, np.nan, gp, gs)
+    carried = _error(gs) * math.exp(-500.0 / gp[GP.EST_CORRELATION])
+    assert (n, e) == pytest.approx(tuple(FORECAST + carried), rel=1e-12)
+
+
+def test_gnss_guidance_never_reads_the_true_wind(gp):
+    """guidance_wind with GNSS navigation: the true wind given (NaN here) is not read; the
+    oracle's returns it as it is."""
+    gs = _state(gp)
+    n, e = guidance_wind(H, np.nan, np.nan, gp, gs)
+    assert np.isfinite(n) and np.isfinite(e)
+    oracle = gp.copy()
+    oracle[GP.NAVIGATION] = 0.0
+    assert guidance_wind(H, 7.0, -2.0, oracle, gs) == (7.0, -2.0)
+
+
+def test_the_gnss_error_is_a_gauss_markov_process_with_latency(gp):
+    """Over 20,000 fixes (σ 2.1 m, 5 Hz, τ 10 s here — 400 correlation times, so that the
+    sample's σ is good to some 5 %): the position error's σ is 2.1 m to 10 %, its
+    correlation one fix apart exp(−0.2/10) to 0.003; a fix is the position `latency` s ago;
+    below the laser altimeter's range the altitude is its own (σ 0.1 m)."""
+    gp = gp.copy()
+    gp[GP.GNSS_CORRELATION] = 10.0
+    gs = np.zeros(GUIDANCE_STATE.size)
+    nav = np.empty(7)
+    period = gp[GP.GPS_PERIOD]
+    errors = []
+    vn = 20.0
+    for k in range(20_000):
+        t = k * period
+        navigate_by(vn * t, 0.0, 8000.0, vn, 0.0, 5.0, 0.0, 0.0, t, gp, gs, nav)
+        errors.append(gs[GS.FIX_N] - (vn * (t - gp[GP.LATENCY])))
+    errors = np.array(errors)
+    assert np.std(errors) == pytest.approx(gp[GP.SIGMA_POSITION], rel=0.1)
+    rho = np.corrcoef(errors[:-1], errors[1:])[0, 1]
+    assert rho == pytest.approx(math.exp(-period / gp[GP.GNSS_CORRELATION]), abs=3e-3)
+    assert gs[GS.FIX_T] == pytest.approx(19_999 * period - gp[GP.LATENCY])
+    # near the ground: the laser altimeter's height (the payload's, above the ground)
+    low = gp[GP.GROUND] + gp[GP.REACH] + 50.0
+    heights = []
+    for k in range(200):
+        t = (20_000 + k) * period
+        navigate_by(0.0, 0.0, low, 0.0, 0.0, 0.0, 0.0, 0.0, t, gp, gs, nav)
+        heights.append(nav[2] - low)
+    assert np.std(heights) == pytest.approx(gp[GP.SIGMA_AGL], rel=0.25)
+    assert abs(np.mean(heights)) < 0.05
