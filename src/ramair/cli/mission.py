@@ -292,9 +292,7 @@ def _accuracy_notes(accuracy) -> list[str]:
             "circle" + ("" if accuracy.cep50 is not None else ", so no CEP50 holds half")
         )
     if accuracy.into_wind is None:
-        notes.append(
-            "into the wind: not applicable — no drop landed in a surface wind over 2 m/s"
-        )
+        notes.append("into the wind: not applicable — no drop landed in a surface wind over 2 m/s")
     return notes
 
 

@@ -24,7 +24,7 @@ from numba import njit
 from ramair.compiled import keep_cache_current
 from ramair.dynamics.eom import S6, _rotation
 from ramair.dynamics.layout import Layout, Slot
-from ramair.noise import normal
+from ramair.noise import normal_pair
 
 HOMING, LOITER, FINAL, FLARE, UNGUIDED = 0, 1, 2, 3, 4
 NAV_TRUE, NAV_GPS = 0, 1
@@ -557,10 +557,11 @@ def navigate_by(n, e, h, vn, ve, vd, psi, rate, t, gp, gs, nav):  # pragma: no c
     if gs[GS.FIXES] == 0.0 or t - gs[GS.FIX_ARRIVED] >= gp[GP.GPS_PERIOD] - 1e-9:
         _take_fix(n, e, h, vn, ve, vd, t, gp, gs)
         # the heading sensor's ψ: a bias of its own for the drop, and noise
-        k = 9.0 * gs[GS.FIXES]
+        k = 5.0 * (gs[GS.FIXES] - 1.0)  # the fix's own counters (`_take_fix`)
+        bias, noise = normal_pair(gp[GP.SEED], k + 4)
         if gs[GS.FIXES] == 1.0:
-            gs[GS.HEADING_BIAS] = gp[GP.HEADING_BIAS] * normal(gp[GP.SEED], k + 7)
-        heading = psi + gs[GS.HEADING_BIAS] + gp[GP.SIGMA_HEADING] * normal(gp[GP.SEED], k + 8)
+            gs[GS.HEADING_BIAS] = gp[GP.HEADING_BIAS] * bias
+        heading = psi + gs[GS.HEADING_BIAS] + gp[GP.SIGMA_HEADING] * noise
         estimate_wind(gs[GS.FIX_VN], gs[GS.FIX_VE], gs[GS.FIX_H], heading, rate, gp, gs)
     age = t - gs[GS.FIX_T]
     nav[0] = gs[GS.FIX_N] + gs[GS.FIX_VN] * age
@@ -574,14 +575,19 @@ def _take_fix(n, e, h, vn, ve, vd, t, gp, gs):  # pragma: no cover - compiled
     """A GNSS fix arriving at t: the state `latency` s before (extrapolated back at the
     present velocity) plus the receiver's errors, from the drop's own counter-based noise."""
     seed = gp[GP.SEED]
-    k = 9.0 * gs[GS.FIXES]
+    # a fix's ten normal numbers, in Box–Muller pairs: counters 5·fix … 5·fix + 4
+    k = 5.0 * gs[GS.FIXES]
+    z0, z1 = normal_pair(seed, k)
+    z2, z3 = normal_pair(seed, k + 1)
+    z4, z5 = normal_pair(seed, k + 2)
+    z6, _ = normal_pair(seed, k + 3)  # the pair k + 4 is the heading sensor's (navigate_by)
     first = gs[GS.FIXES] == 0.0
     tau = gp[GP.GNSS_CORRELATION]
     rho = 0.0 if first or tau <= 0.0 else np.exp(-gp[GP.GPS_PERIOD] / tau)
     keep = np.sqrt(1.0 - rho * rho)
-    sigma = (gp[GP.SIGMA_POSITION], gp[GP.SIGMA_POSITION], gp[GP.SIGMA_ALTITUDE])
-    for i in range(3):
-        gs[GS.GNSS_ERR + i] = rho * gs[GS.GNSS_ERR + i] + keep * sigma[i] * normal(seed, k + i)
+    gs[GS.GNSS_ERR] = rho * gs[GS.GNSS_ERR] + keep * gp[GP.SIGMA_POSITION] * z0
+    gs[GS.GNSS_ERR + 1] = rho * gs[GS.GNSS_ERR + 1] + keep * gp[GP.SIGMA_POSITION] * z1
+    gs[GS.GNSS_ERR + 2] = rho * gs[GS.GNSS_ERR + 2] + keep * gp[GP.SIGMA_ALTITUDE] * z2
     late = gp[GP.LATENCY]
     sv = gp[GP.SIGMA_VELOCITY]
     gs[GS.FIX_N] = n - vn * late + gs[GS.GNSS_ERR]
@@ -591,10 +597,10 @@ def _take_fix(n, e, h, vn, ve, vd, t, gp, gs):  # pragma: no cover - compiled
     # GNSS's altitude error, some metres, is the whole of a small canopy's flare height
     payload = h - gp[GP.GROUND] - gp[GP.REACH]
     if payload < gp[GP.AGL_RANGE]:
-        gs[GS.FIX_H] = h + vd * late + gp[GP.SIGMA_AGL] * normal(seed, k + 6)
-    gs[GS.FIX_VN] = vn + sv * normal(seed, k + 3)
-    gs[GS.FIX_VE] = ve + sv * normal(seed, k + 4)
-    gs[GS.FIX_VD] = vd + sv * normal(seed, k + 5)
+        gs[GS.FIX_H] = h + vd * late + gp[GP.SIGMA_AGL] * z6
+    gs[GS.FIX_VN] = vn + sv * z3
+    gs[GS.FIX_VE] = ve + sv * z4
+    gs[GS.FIX_VD] = vd + sv * z5
     gs[GS.FIX_T] = t - late
     gs[GS.FIX_ARRIVED] = t
     gs[GS.FIXES] += 1.0
@@ -706,39 +712,38 @@ def estimate_wind(vn, ve, h, heading, rate, gp, gs):  # pragma: no cover - compi
     speed = glide_airspeed(gp, sym, h)
     if usable and speed > 1.0:
         c, s = np.cos(heading - x[2]), np.sin(heading - x[2])
-        # the measurement's rows ∂v_g/∂x, north and east, and its innovation
-        h0 = np.array((1.0, 0.0, speed * s))
-        h1 = np.array((0.0, 1.0, -speed * c))
+        # the measurement's rows ∂v_g/∂x, north (1, 0, V s) and east (0, 1, −V c), and its
+        # innovation; scalars throughout: no array is made per fix
+        a0, a1 = speed * s, -speed * c
         y0 = vn - (fn + x[0] + speed * c)
         y1 = ve - (fe + x[1] + speed * s)
         # its noise: the airspeed model's along ψ; across it, with the heading's noise too
         common = gp[GP.EST_NOISE] ** 2 + gp[GP.SIGMA_VELOCITY] ** 2
         along = common + (gp[GP.EST_SIGMA_SPEED] * speed) ** 2
         across = common + (speed * gp[GP.SIGMA_HEADING]) ** 2
-        ph0, ph1 = np.zeros(m), np.zeros(m)  # P Hᵀ
-        for i in range(m):
-            for k in range(m):
-                ph0[i] += p[m * i + k] * h0[k]
-                ph1[i] += p[m * i + k] * h1[k]
-        s00 = along * c * c + across * s * s
-        s01 = (along - across) * c * s
-        s11 = along * s * s + across * c * c
-        for k in range(m):
-            s00 += h0[k] * ph0[k]
-            s01 += h0[k] * ph1[k]
-            s11 += h1[k] * ph1[k]
+        # P Hᵀ, column by column
+        u0 = p[0] + p[2] * a0
+        u1 = p[3] + p[5] * a0
+        u2 = p[6] + p[8] * a0
+        w0 = p[1] + p[2] * a1
+        w1 = p[4] + p[5] * a1
+        w2 = p[7] + p[8] * a1
+        s00 = along * c * c + across * s * s + u0 + a0 * u2
+        s01 = (along - across) * c * s + w0 + a0 * w2
+        s11 = along * s * s + across * c * c + w1 + a1 * w2
         det = s00 * s11 - s01 * s01
         if det > 0.0:
             i00, i01, i11 = s11 / det, -s01 / det, s00 / det  # S⁻¹
             mahalanobis = y0 * (i00 * y0 + i01 * y1) + y1 * (i01 * y0 + i11 * y1)
             if mahalanobis <= EST_GATE * EST_GATE:
                 # K = P Hᵀ S⁻¹; x += K y; P −= K (P Hᵀ)ᵀ
-                for i in range(m):
-                    k0 = ph0[i] * i00 + ph1[i] * i01
-                    k1 = ph0[i] * i01 + ph1[i] * i11
+                u, w = (u0, u1, u2), (w0, w1, w2)
+                for i in range(EST_SIZE):
+                    k0 = u[i] * i00 + w[i] * i01
+                    k1 = u[i] * i01 + w[i] * i11
                     x[i] += k0 * y0 + k1 * y1
-                    for k in range(m):
-                        p[m * i + k] -= k0 * ph0[k] + k1 * ph1[k]
+                    for k in range(EST_SIZE):
+                        p[EST_SIZE * i + k] -= k0 * u[k] + k1 * w[k]
                 gs[GS.EST_UPDATES] += 1.0
     gs[GS.WIND_N], gs[GS.WIND_E] = fn + x[0], fe + x[1]
 
