@@ -464,11 +464,17 @@ def _sounding_from(ds, shown: str, lat: float, lon: float, time, field: str) -> 
         )
     if "gh" not in ds and "z" not in ds:
         raise InputError(field, shown, "has no height: give gh (m) or z (m²/s²)")
+    from ramair import forecast_cf
+
+    # by the file's own CF metadata: its units, a grid that can be read, its seam
+    forecast_cf.check_grid(ds, coords, shown, field)
+    ds = forecast_cf.normalised(ds, coords["level"], shown, field)
+    ds = forecast_cf.real_time(ds, coords["time"], shown, field)
     ds = _time_as_dimension(ds, coords["time"])
     # interpolation wants ascending coordinates; GRIB lists latitudes north to south
     ds = ds.sortby([coords["lat"], coords["lon"]])
-    if float(ds[coords["lon"]].min()) >= 0.0 and lon < 0.0:
-        lon = lon + 360.0  # a 0…360 grid
+    ds, lon = forecast_cf.wrap_longitudes(ds, coords["lon"], lon)
+    forecast_cf.check_values({"level": ds[coords["level"]].values}, shown, field)
     where = {}
     for kind, value in (("lat", lat), ("lon", lon)):
         c = ds[coords[kind]].values
@@ -525,6 +531,18 @@ def _sounding_from(ds, shown: str, lat: float, lon: float, time, field: str) -> 
         dew = np.full(p.size, np.nan)
     u = np.asarray(at["u"].values, dtype=float)[order]
     v = np.asarray(at["v"].values, dtype=float)[order]
+    forecast_cf.check_values(
+        {
+            "u": u,
+            "v": v,
+            "t": temperature,
+            "gh": np.asarray(height, dtype=float),
+            "q": at["q"].values if "q" in at else None,
+            "r": at["r"].values if "r" in at else None,
+        },
+        shown,
+        field,
+    )
     values = np.column_stack([h, p, temperature, u, v])
     if not np.all(np.isfinite(values)):
         raise InputError(field, shown, "has missing values at the drop zone")
