@@ -166,6 +166,48 @@ def test_corrupted_forecast_files(suffix, data):
         check(_plan(path, folder, data), folder)
 
 
+#: Units a forecast file may give its fields and levels, sensible or not.
+CF_UNITS = ["m/s", "m s-1", "knots", "km/h", "K", "degC", "degF", "m", "gpm", "m2 s-2",
+            "Pa", "hPa", "mbar", "kg kg-1", "1", "%", "", "furlongs", "s"]  # fmt: skip
+
+
+@settings(max_examples=examples(6, 60))
+@given(data=st.data())
+def test_forecast_files_with_any_units_and_values(data):
+    """netCDF forecasts whose fields and levels carry any `units` (or none), scaled and
+    shifted, with missing values (declared or not) and huge values put anywhere, a
+    coordinate repeated or a calendar changed, through `ramair plan`: a plan or one line."""
+    from tests.mission.test_forecast_cf import _dataset
+
+    ds = _dataset()
+    for name in data.draw(st.lists(st.sampled_from(["u", "v", "t", "gh", "q"]), max_size=3)):
+        ds[name] = ds[name] * data.draw(st.sampled_from([1.0, 0.01, 100.0, -1.0]))
+        ds[name] = ds[name] + data.draw(st.sampled_from([0.0, -273.15, 1e3]))
+        if data.draw(st.booleans()):
+            ds[name].attrs["units"] = data.draw(st.sampled_from(CF_UNITS))
+        if data.draw(st.booleans()):
+            fill = data.draw(st.sampled_from([9.999e20, -9999.0, float("nan"), 1e308]))
+            k = data.draw(st.integers(0, ds[name].size - 1))
+            flat = ds[name].values.reshape(-1).copy()
+            flat[k] = fill
+            ds[name] = (ds[name].dims, flat.reshape(ds[name].shape), ds[name].attrs)
+    if data.draw(st.booleans()):
+        ds["isobaricInhPa"] = ds["isobaricInhPa"] * data.draw(st.sampled_from([1.0, 100.0]))
+        ds["isobaricInhPa"].attrs["units"] = data.draw(st.sampled_from(CF_UNITS))
+    if data.draw(st.booleans()):
+        ds["time"].encoding["calendar"] = data.draw(
+            st.sampled_from(["noleap", "360_day", "julian", "all_leap"])
+        )
+        ds["time"].encoding["units"] = "hours since 2026-01-01"
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        ds.to_netcdf(folder / "fc.nc")
+        path = folder / "mission.toml"
+        wind = {"source": "forecast", "file": "fc.nc", "time": "2026-12-15T12:00"}
+        path.write_text(s.dump_toml(_base(wind)), encoding="utf-8")
+        check(_plan(path, folder, data), folder)
+
+
 def _fly_guided(data, command, tables: dict, law=None) -> None:
     """Run `ramair COMMAND` on the small guided mission with `tables` in place of its own
     (and its guidance `law`), then all of it mutated (the system file kept), asserting the
