@@ -390,3 +390,53 @@ def test_the_cone_rings_move_upwind_with_height_and_the_geometry_is_well_formed(
     signed = 0.5 * np.sum(xy[:-1, 0] * xy[1:, 1] - xy[1:, 0] * xy[:-1, 1])
     assert signed > 0  # anticlockwise, RFC 7946 §3.1.6
     assert "<altitudeMode>absolute</altitudeMode>" in kml_text(p)
+
+
+def test_a_lar_margin_beyond_the_reach_gives_no_lar_and_says_so(tmp_path):
+    """`[plan] lar_margin_m` larger than the reachable set is deep: no LAR (a 180-vertex
+    ring of crossed points was given before), and a warning saying why; a margin inside
+    it gives a ring whose every point has the margin to spare."""
+    from ramair.mission.release import LAR_TOLERANCE
+
+    far = plan(load_mission(mission_file(tmp_path, extra_plan(45_000.0))))
+    assert far.lar is None
+    assert any("no launch acceptability region" in w for w in far.warnings)
+    near = plan(load_mission(mission_file(tmp_path, extra_plan(1000.0))))
+    assert near.lar is not None and len(near.lar) > 10
+    inner = near.envelope.boundary(1000.0)
+    assert np.min(near.envelope.margin_at(inner)) >= 1000.0 - LAR_TOLERANCE
+
+
+def extra_plan(margin: float) -> str:
+    return f'source = "none"\n[plan]\nlar_margin_m = {margin}'
+
+
+def test_a_carp_beyond_the_tangent_plane_is_refused(tmp_path):
+    """A wind that drifts the canopy over 200 km (the small system from 35,000 ft in
+    100 m/s): the CARP
+    would lie beyond the plane the plan is drawn on — refused with the distance, not
+    placed there."""
+    from ramair.errors import AnalysisError
+
+    wind = 'source = "constant"\nspeed_m_s = 100.0\ndirection_from_deg = 270.0'
+    path = mission_file(tmp_path, wind)
+    small = STANDARD.parent / "small-36m2.toml"  # it sinks slowly: 2,000 s and more
+    path.write_text(path.read_text().replace(str(STANDARD), str(small)))
+    with pytest.raises(AnalysisError, match="beyond the 200 km"):
+        plan(load_mission(path))
+
+
+def test_a_deployment_speed_in_knots_is_named_as_written(tmp_path):
+    """An error on the aircraft's speed names the key and the value the file gave
+    (`speed_kt = 20`), not its conversion (`speed_m_s = 10.2888888889`)."""
+    from ramair.errors import InputError
+
+    path = mission_file(tmp_path)
+    text = path.read_text().replace(
+        "[deployment]\nheight_loss_m = 300.0", "[deployment]\nspeed_kt = 20.0\nheading_deg = 90.0"
+    )
+    path.write_text(text)
+    with pytest.raises(InputError) as err:
+        plan(load_mission(path))
+    assert err.value.field == "deployment.speed_kt" and err.value.value == 20.0
+    assert "kt" in str(err.value)

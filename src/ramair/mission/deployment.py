@@ -35,6 +35,7 @@ from ramair.environment import Environment
 from ramair.errors import AnalysisError, InputError
 from ramair.quantities import Quantity
 from ramair.system import G0, System
+from ramair.wind import KNOT
 
 #: The air-relative speed and path angle of a settled glide are within these of the trim.
 SETTLED_SPEED = 0.02  # fraction of the trimmed speed at that height
@@ -67,6 +68,8 @@ class DeploymentInputs:
     heading: float = 0.0
     opening_altitude: float | None = None
     fall_drag_area: float | None = None
+    #: The key the file gave the speed by (an error names it and the value as written).
+    speed_key: str = "speed_m_s"
 
     @property
     def computed(self) -> bool:
@@ -245,11 +248,15 @@ def deployment_phase(
             forward = _horizontal(va) / horizontal
     else:
         if spec.speed < MIN_STATIC_LINE_SPEED:
+            knots = spec.speed_key == "speed_kt"
+            written = spec.speed / KNOT if knots else spec.speed
+            floor = f"{MIN_STATIC_LINE_SPEED / KNOT:.3g} kt" if knots else ""
             raise InputError(
-                "deployment.speed_m_s",
-                spec.speed,
-                f"below {MIN_STATIC_LINE_SPEED:g} m/s the lines cannot stretch at the release: "
-                "give opening_altitude_m, so that a free fall builds the snatch speed",
+                f"deployment.{spec.speed_key}",
+                round(written, 6),
+                f"below {MIN_STATIC_LINE_SPEED:g} m/s{f' ({floor})' if floor else ''} the lines "
+                "cannot stretch at the release: give opening_altitude_m, so that a free fall "
+                "builds the snatch speed",
             )
         snatch, angle = spec.speed, 0.0
     from ramair.inflation.opening import MAX_SNATCH_SPEED

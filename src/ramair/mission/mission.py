@@ -227,7 +227,11 @@ def _deployment(table: dict, h0: float) -> DeploymentInputs:
             )
         area = _number(table, "deployment", {"fall_drag_area_m2": 1.0}, 1e-3, 10_000.0)
     return DeploymentInputs(
-        speed=speed, heading=math.radians(heading), opening_altitude=opening, fall_drag_area=area
+        speed=speed,
+        heading=math.radians(heading),
+        opening_altitude=opening,
+        fall_drag_area=area,
+        speed_key="speed_kt" if "speed_kt" in table else "speed_m_s",
     )
 
 

@@ -172,6 +172,8 @@ def carp_offset(drift: np.ndarray, shift: np.ndarray, height: float) -> np.ndarr
 #: The farthest a release point may be from the target, m: the plan's tangent plane is
 #: within a metre of the ground's distances out to here, and no canopy glides farther.
 MAX_OFFSET = 200_000.0
+#: A launch acceptability region's points may lie this far (m) inside its margin to rounding.
+LAR_TOLERANCE = 1.0
 
 
 def plan(mission: Mission) -> Plan:
@@ -192,15 +194,28 @@ def plan(mission: Mission) -> Plan:
     shift = phase.shift
     table = glide_table(mission.system, env, z_g, h0, (*mission.wind_knots, approach_top, top))
     envelope = brake_envelope(mission.system, table, z_g, approach_top, top)
-    lar_ne = -envelope.boundary(mission.lar_margin) - shift
-    lar_lat, lar_lon, _ = ned_to_geodetic(
-        np.column_stack([lar_ne, np.zeros(len(lar_ne))]), mission.target
-    )
+    inner = envelope.boundary(mission.lar_margin)
+    # a margin beyond the reachable set's inradius leaves no LAR: its boundary's points
+    # then cross and lie short of the margin (a 180-vertex ring was given for it before)
+    deepest = float(np.max(envelope.margin_at(envelope.boundary(0.0).mean(axis=0)[None])))
+    lar = None
+    if np.min(envelope.margin_at(inner)) >= mission.lar_margin - LAR_TOLERANCE:
+        lar_ne = -inner - shift
+        lar_lat, lar_lon, _ = ned_to_geodetic(
+            np.column_stack([lar_ne, np.zeros(len(lar_ne))]), mission.target
+        )
+        lar = np.column_stack([lar_lat, lar_lon])
     radius = table.reach(z_g + mission.approach_height, top)
     drift = table.drift(z_g, top)
     # Horizontal positions are offsets on the ground's tangent plane at the target: a point's
     # latitude and longitude are those of the ground beneath it, its altitude apart.
     carp_ned = carp_offset(drift, shift, h0 - z_g)
+    if np.hypot(carp_ned[0], carp_ned[1]) > MAX_OFFSET:
+        raise AnalysisError(
+            f"the CARP lies {np.hypot(carp_ned[0], carp_ned[1]) / 1000:.0f} km from the target "
+            f"(the wind drifts the canopy {np.hypot(*drift) / 1000:.0f} km), beyond the "
+            f"{MAX_OFFSET / 1000:.0f} km the plan's tangent plane holds"
+        )
     lat, lon, _ = ned_to_geodetic([carp_ned[0], carp_ned[1], 0.0], mission.target)
     carp = GeodeticPoint(float(lat), float(lon), h0)
     if mission.release_point is None:
@@ -228,6 +243,12 @@ def plan(mission: Mission) -> Plan:
         )
     if margin < 0:
         warnings.append(f"the target is out of reach: {-margin:.0f} m short")
+    if lar is None:
+        warnings.append(
+            f"no launch acceptability region: no release point reaches the target with "
+            f"lar_margin_m = {mission.lar_margin:g} m to spare (the reachable set is about "
+            f"{max(deepest, 0.0):.0f} m deep)"
+        )
     return Plan(
         mission=mission,
         reachable=bool(margin >= 0),
@@ -242,7 +263,7 @@ def plan(mission: Mission) -> Plan:
         no_penetration=bands,
         table=table,
         envelope=envelope,
-        lar=np.column_stack([lar_lat, lar_lon]),
+        lar=lar,
         deployment=phase,
         warnings=tuple(warnings),
     )
