@@ -29,6 +29,9 @@ LIMITS = {
     "r": (0.0, 110.0),
     "level": (0.1, 1100.0),
 }
+#: Fields a level may lack: the humidity (GFS gives r at 25 of its 26 levels), whose dew
+#: point the planner then goes without.
+OPTIONAL = frozenset({"q", "r"})
 #: Standard gravity (m/s²): geopotential z over it is geopotential height.
 G0 = 9.80665
 
@@ -137,7 +140,9 @@ def check_values(values: dict, shown: str, field: str) -> None:
             continue
         a = np.asarray(data, dtype=float)
         low, high = LIMITS[name]
-        bad = ~np.isfinite(a) | (a < low) | (a > high)
+        bad = (a < low) | (a > high)
+        if name not in OPTIONAL:
+            bad |= ~np.isfinite(a)
         if np.any(bad):
             worst = a[bad][0]
             raise InputError(

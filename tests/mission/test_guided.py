@@ -539,3 +539,52 @@ def test_the_integral_wound_the_other_way_unwinds_in_a_saturated_reversal(small)
     gs[GS.INTEGRAL] = -0.1
     _control(nav, dt, 0.5 * limit, airspeed, 0.0, gp, gs)
     assert gs[GS.INTEGRAL] == pytest.approx(-0.1 + gp[GP.KI] * (0.5 * limit - 0.05) * dt)
+
+
+def _low_level_jet(system_file, navigation="gps", forecast_right=False):
+    """A drop from 3,000 m, 3 km south of the target, in a nocturnal low-level jet: 14 m/s
+    from the south at 400 m over a 3 m/s surface wind and a 6 m/s westerly from 1,500 m
+    up; the forecast a steady 6 m/s westerly (it misses the jet) unless `forecast_right`."""
+    system = load_system(EXAMPLES / system_file)
+    h0 = 3000.0
+    model = build_model(system, "6dof", h0, environment=Environment(ground=0.0))
+    heights = np.array([-100.0, 0.0, 150.0, 400.0, 800.0, 1500.0, 20_000.0])
+    north = np.array([3.0, 3.0, 9.0, 14.0, 8.0, 0.0, 0.0])  # from the south: toward north
+    east = np.array([0.0, 0.0, 1.0, 2.0, 4.0, 6.0, 6.0])
+    truth = WindProfile(heights, np.column_stack([north, east, 0 * north]))
+    westerly = np.array([[0.0, 6.0, 0.0], [0.0, 6.0, 0.0]])
+    forecast = truth if forecast_right else WindProfile(np.array([-100.0, 20_000.0]), westerly)
+    gp = guidance_params(model, GuidanceSettings(navigation=navigation), 0.0, forecast=forecast)
+    x0, _ = model.equilibrium(0.0, h0, heading=0.0)
+    x0 = x0.copy()
+    x0[S6.X] = -3000.0
+    return fly(model, x0, gp, wind=truth, duration=3000.0, touchdown_only=True), truth, gp
+
+
+def test_gnss_navigation_in_a_low_level_jet_the_forecast_missed():
+    """The standard system, GNSS navigation and the wind estimator (the default), in a
+    low-level jet its forecast missed: within 100 m (measured 9.4 m; the oracle 93.7 m), into the surface wind
+    within 30°, and the estimate's error at touchdown below the forecast's there."""
+    f, truth, gp = _low_level_jet("standard-300m2.toml")
+    assert gp[GP.NAVIGATION] == NAV_GPS
+    td = f.touchdown()
+    assert td.miss < 100.0
+    into = math.pi  # the surface wind blows toward the north: into it is south
+    assert abs((td.heading - into + math.pi) % (2 * math.pi) - math.pi) < math.radians(30)
+    gs = f.guidance_state[0]
+    true_here = truth.at(np.array([gs[GS.EST_H]]))[0]
+    est_error = math.hypot(gs[GS.WIND_N] - true_here[0], gs[GS.WIND_E] - true_here[1])
+    assert est_error < math.hypot(0.0 - true_here[0], 6.0 - true_here[1])
+
+
+def test_the_heavy_system_in_a_low_level_jet():
+    """The heavy system (19,000 kg under 1,000 m²) with GNSS navigation in the jet: within
+    100 m when the forecast has it (measured 10 m); when the forecast missed it, its miss
+    (283 m) is no worse than the oracle's (326 m) — the final is planned by the forecast's
+    low-level wind, and this slow-turning canopy has too little height left to correct it:
+    the law's to mend (issue 28), not the navigation's."""
+    right, _, _ = _low_level_jet("heavy-1000m2.toml", forecast_right=True)
+    assert right.touchdown().miss < 100.0
+    missed, _, _ = _low_level_jet("heavy-1000m2.toml")
+    oracle, _, _ = _low_level_jet("heavy-1000m2.toml", navigation="true")
+    assert missed.touchdown().miss <= 1.1 * oracle.touchdown().miss

@@ -261,3 +261,30 @@ def test_a_failed_study_leaves_no_landings_or_plot(tmp_path, monkeypatch):
     assert "could not be made" in result.output
     left = sorted(p.name for p in out.iterdir()) if out.exists() else []
     assert left == ["small-guided-light-wind-montecarlo.csv"]  # the resumable rows alone
+
+
+def test_each_dispersion_is_its_own_draw_of_its_own_sigma():
+    """Over 4,000 draws each factor's spread is its own σ (to 5 %), and the six are
+    independent (|correlation| < 0.06): a mutant that swaps the lift and drag σ, ties two
+    to one normal number, or drops a factor's σ, fails here (it passed all the Monte Carlo
+    tests before). The draws are clipped at CLIP_SIGMA σ, which leaves σ within 0.1 %."""
+    from ramair.mission.dispersion import CLIP_SIGMA
+
+    d = Dispersion(release=50.0, mass=0.02, rigging=0.01, lift=0.03, drag=0.05)
+    draws = [draw(d, 11, k) for k in range(4000)]
+    columns = np.array(
+        [
+            [s.release_north, s.release_east, s.mass_factor - 1.0, s.rigging_change,
+             s.lift_factor - 1.0, s.drag_factor - 1.0]
+            for s in draws
+        ]
+    )  # fmt: skip
+    sigmas = np.array([50.0, 50.0, 0.02, 0.01, 0.03, 0.05])
+    assert np.std(columns, axis=0) == pytest.approx(sigmas, rel=0.05)
+    assert np.abs(np.mean(columns, axis=0) / sigmas).max() < 0.06
+    corr = np.corrcoef(columns.T)
+    assert np.max(np.abs(corr - np.eye(6))) < 0.06
+    assert np.max(np.abs(columns) / sigmas) <= CLIP_SIGMA + 1e-12
+    # the seeds of the turbulence and the navigation are each drop's own, and differ
+    assert len({s.turbulence_seed for s in draws}) == len(draws)
+    assert all(s.turbulence_seed != s.navigation_seed for s in draws)
