@@ -563,8 +563,9 @@ def _low_level_jet(system_file, navigation="gps", forecast_right=False):
 
 def test_gnss_navigation_in_a_low_level_jet_the_forecast_missed():
     """The standard system, GNSS navigation and the wind estimator (the default), in a
-    low-level jet its forecast missed: within 100 m (measured 9.4 m; the oracle 93.7 m), into the surface wind
-    within 30°, and the estimate's error at touchdown below the forecast's there."""
+    low-level jet its forecast missed: within 100 m (measured 9.4 m; the oracle 93.7 m),
+    into the surface wind within 30°, and the estimate's error at touchdown below the
+    forecast's there."""
     f, truth, gp = _low_level_jet("standard-300m2.toml")
     assert gp[GP.NAVIGATION] == NAV_GPS
     td = f.touchdown()
