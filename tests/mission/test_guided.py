@@ -253,13 +253,12 @@ def test_bad_guidance_values_are_refused(tmp_path, table, text, field):
 )
 def test_the_standard_system_lands_the_shipped_missions(mission, navigation, within):
     """§1's drops: from 35,000 ft with a 20 km offset in calm air, within 50 m with the
-    oracle (measured 12.6 m) and within 100 m with GNSS navigation and the wind estimator
-    (measured 58.7 m: the heading sensor's bias, estimated only through the turns, is a
-    wind error across the heading); over the shipped sounding from 25,000 ft released at
-    the CARP (its shear: the jet aloft from 260°, the surface wind from 200°), within
-    100 m, landing into the surface wind (the final is planned by the forecast's wind near
-    the ground) — with either navigation, and for the heavy system too; the flare's
-    touchdown descends slower than the glide."""
+    oracle (measured 39.4 m; 12.6 m before the loiter's leash to L) and within 100 m with
+    GNSS navigation and the wind estimator (measured 40.5 m); over the shipped sounding
+    from 25,000 ft released at the CARP (its shear: the jet aloft from 260°, the surface
+    wind from 200°), within 100 m (oracle 8.8 m, GNSS 36.9 m, the heavy system with GNSS
+    38.4 m), landing into the surface wind (the final is planned by the forecast's wind
+    near the ground); the flare's touchdown descends slower than the glide."""
     from dataclasses import replace
 
     from ramair.mission import load_mission
