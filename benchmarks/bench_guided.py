@@ -24,17 +24,13 @@ from ramair.dynamics.eom import S6
 from ramair.dynamics.protocol import build_model
 from ramair.dynamics.stepping import wind_at
 from ramair.environment import Environment
-from ramair.mission.flight import fly, guidance_params
-from ramair.mission.guidance import (
-    GP,
-    GS,
-    GUIDANCE_STATE,
-    guidance_wind,
-    guide,
-    navigate,
-    start_guidance,
-)
-from ramair.mission.settings import LAWS, GuidanceSettings
+from ramair.mission.flight import fly, guidance_params, law_params
+from ramair.mission.gnc.estimator import guidance_wind
+from ramair.mission.gnc.laws.phased import steer
+from ramair.mission.gnc.layout import GS, GUIDANCE_STATE, NAV_SIZE
+from ramair.mission.gnc.navigation import navigate
+from ramair.mission.gnc.start import start_guidance
+from ramair.mission.settings import GuidanceSettings
 from ramair.system import load_system
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -52,33 +48,32 @@ def main(n: int = 1000, pairs: int = 5) -> None:
     distance = rng.uniform(3000.0, 12000.0, n)
     states[:, S6.X], states[:, S6.Y] = distance * np.cos(bearing), distance * np.sin(bearing)
     states[:, S6.PSI] = bearing + np.pi
-    unguided = gp.copy()
-    unguided[GP.LAW] = LAWS.index("none")
+    guided, unguided = "phased", "none"  # the laws flown
     fly(model, states[:2], gp, duration=10.0)  # compile or load
 
-    def run(params):
+    def run(chosen):
         t0 = time.perf_counter()
-        f = fly(model, states, params, duration=1500.0, touchdown_only=True)
+        f = fly(model, states, gp, duration=1500.0, touchdown_only=True, guidance_law=chosen)
         elapsed = time.perf_counter() - t0
         landed = f.status == 1
         steps = float(np.sum(np.where(landed, f.stopped_at, 1500.0)) / 0.02)
         return f, elapsed, steps
 
-    f, guided, steps = run(gp)
+    f, elapsed, steps = run(guided)
     landed = f.status == 1
     misses = np.array([f.touchdown(k).miss for k in np.flatnonzero(landed)])
     size = sum(a.nbytes for a in (f.states, f.brakes, f.phases, f.landing, f.guidance_state)) / n
     print(
-        f"{n} guided drops from 7,620 m: {guided:.1f} s = {steps / guided:,.0f} steps/s "
+        f"{n} guided drops from 7,620 m: {elapsed:.1f} s = {steps / elapsed:,.0f} steps/s "
         f"({steps:.2e} steps); {int(landed.sum())} landed, miss median {np.median(misses):.0f} m, "
         f"95 % {np.percentile(misses, 95):.0f} m; {size / 1000:.1f} kB a drop recorded"
     )
     ratios = []
     for k in range(pairs):
-        order = (gp, unguided) if k % 2 else (unguided, gp)
-        timed = {id(p): run(p) for p in order}
-        _, tg, sg = timed[id(gp)]
-        _, tu, su = timed[id(unguided)]
+        order = (guided, unguided) if k % 2 else (unguided, guided)
+        timed = {p: run(p) for p in order}
+        _, tg, sg = timed[guided]
+        _, tu, su = timed[unguided]
         ratios.append((tg / sg) / (tu / su))
         print(
             f"  pair {k + 1}: guided {tg:.1f} s / {sg:.2e} steps, unguided {tu:.1f} s / "
@@ -95,13 +90,13 @@ def main(n: int = 1000, pairs: int = 5) -> None:
     few = states[: max(n // 5, 1)]
     ratios = []
     for k in range(2 * pairs):
-        order = (gp, unguided) if k % 2 else (unguided, gp)
+        order = (guided, unguided) if k % 2 else (unguided, guided)
         timed = {}
         for p in order:
             t0 = time.perf_counter()
-            f = fly(model, few, p, duration=1500.0, touchdown_only=True)
-            timed[id(p)] = (time.perf_counter() - t0, float(np.sum(f.stopped_at) / 0.02))
-        (tg, sg), (tu, su) = timed[id(gp)], timed[id(unguided)]
+            f = fly(model, few, gp, duration=1500.0, touchdown_only=True, guidance_law=p)
+            timed[p] = (time.perf_counter() - t0, float(np.sum(f.stopped_at) / 0.02))
+        (tg, sg), (tu, su) = timed[guided], timed[unguided]
         ratios.append((tg / sg) / (tu / su))
     call = guidance_call_cost(model, gp, x0)
     per_step = tu / su  # s a step of the unguided drops, one thread, the last pair
@@ -117,7 +112,7 @@ def main(n: int = 1000, pairs: int = 5) -> None:
 
 
 @numba.njit
-def _guidance_calls(x, t0, reps, gusts, wind_h, wind_v, gp, gs, nav):  # pragma: no cover
+def _guidance_calls(x, t0, reps, gusts, wind_h, wind_v, gp, lp, gs, nav):  # pragma: no cover
     """What the guided kernel does once a control period besides the steps: the wind at the
     canopy, navigation, the guidance wind and the guidance and control, `reps` times."""
     wv, wg, wr = np.empty(3), np.empty(3), np.empty(3)
@@ -127,7 +122,7 @@ def _guidance_calls(x, t0, reps, gusts, wind_h, wind_v, gp, gs, nav):  # pragma:
         wind_at(t, -x[S6.Z], gusts, wind_h, wind_v, wv, wg, wr)
         navigate(x, t, gp, gs, nav)
         wn, we = guidance_wind(nav[2], wv[0], wv[1], gp, gs)
-        guide(nav, 0.2, wn, we, gp, gs)
+        steer(nav, 0.2, wn, we, lp, gp, gs)
         acc += gs[GS.BRAKE_R]
     return acc
 
@@ -140,11 +135,12 @@ def guidance_call_cost(model, gp, x0) -> float:
 
     wind_h, wind_v = _winds([WindProfile.calm()], 1)
     gusts = _gusts(None, 1)[0]
-    gs, nav = np.zeros(GUIDANCE_STATE.size), np.empty(7)
+    gs, nav = np.zeros(GUIDANCE_STATE.size), np.empty(NAV_SIZE)
     x = x0.copy()
     x[S6.X] = 5000.0
-    start_guidance(x, 0.0, 0.0, gp, gs)
-    args = (gusts, wind_h[0], wind_v[0], gp, gs, nav)
+    start_guidance(x, gp, gs)
+    lp = law_params("phased", GuidanceSettings(), gp)
+    args = (gusts, wind_h[0], wind_v[0], gp, lp, gs, nav)
     _guidance_calls(x, 0.0, 10, *args)
     reps = 200_000
     t0 = time.perf_counter()

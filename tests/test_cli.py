@@ -287,3 +287,17 @@ def test_a_subnormal_polar_step_is_refused_not_crashed():
     )
     assert result.exit_code == 2
     assert "--alpha-step-deg" in result.stderr and "too many angles" in result.stderr
+
+
+def test_warm_up_compiles_every_part_and_says_what_each_took(tmp_path):
+    """`ramair warm-up`: every part of the warm-up, with its time; a folder that is not
+    ramair's examples is one line and exit 2."""
+    from ramair.warmup import PARTS
+
+    data = cli_json("warm-up")
+    assert [p["part"] for p in data["parts"]] == [name for name, _ in PARTS]
+    assert all(p["seconds"] >= 0.0 for p in data["parts"])
+    assert data["seconds"] == pytest.approx(sum(p["seconds"] for p in data["parts"]))
+    bad = run_cli("warm-up", "--examples", tmp_path)
+    assert bad.exit_code == 2
+    assert "--examples" in bad.output and len(bad.output.strip().splitlines()) == 1

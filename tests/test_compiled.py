@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from ramair.compiled import SOURCES
+from ramair.compiled import SOURCES, depends_on
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 
@@ -60,9 +60,46 @@ def test_every_module_with_cached_kernels_is_a_source():
     compiled = {
         "ramair." + ".".join(p.relative_to(SRC / "ramair").with_suffix("").parts)
         for p in (SRC / "ramair").rglob("*.py")
-        if re.search(r"njit\([^)]*cache=True", p.read_text())
+        if re.search(r"(njit|cfunc)\([^)]*cache=True", p.read_text())
     }
     assert compiled <= set(SOURCES), compiled - set(SOURCES)
     for name in compiled:
         path = SRC / Path(*name.split(".")).with_suffix(".py")
         assert "keep_cache_current(globals())" in path.read_text(), name
+
+
+def test_a_law_is_compiled_apart_from_the_flight_kernels():
+    """The flight kernels take the law at run time: an edit to a law recompiles that law
+    alone, an edit to the controller every law and the kernels that fly them, an edit to
+    the dynamics the kernels but no law."""
+    laws = [f"ramair.mission.gnc.laws.{name}" for name in ("phased", "homing", "none")]
+    for kernel in ("ramair.mission.flight", "ramair.mission.reduced"):
+        assert not set(laws) & set(depends_on(kernel)), kernel
+        assert "ramair.mission.gnc.estimator" in depends_on(kernel)
+    assert "ramair.mission.gnc.control" in depends_on("ramair.mission.gnc.laws.phased")
+    assert "ramair.dynamics.eom" in depends_on("ramair.mission.flight")
+    assert "ramair.dynamics.eom" not in depends_on("ramair.mission.gnc.laws.phased")
+    assert "ramair.wind" in depends_on("ramair.dynamics.stepping")  # through an import chain
+
+
+def test_the_compile_notice_speaks_only_while_numba_compiles():
+    """One line on stderr once numba's compiler lock has been held for `after` s (the lock
+    numba holds while it compiles), and nothing for a body that compiles nothing."""
+    import io
+    import time
+
+    from numba.core.compiler_lock import global_compiler_lock
+
+    from ramair.compiled import compile_notice
+
+    quiet = io.StringIO()
+    with compile_notice(after=0.2, stream=quiet, poll=0.02):
+        time.sleep(0.5)
+    assert quiet.getvalue() == ""
+    told = io.StringIO()
+    with compile_notice(after=0.2, stream=told, poll=0.02), global_compiler_lock:
+        time.sleep(0.6)
+    lines = told.getvalue().splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith("ramair: compiling the flight kernels once")
+    assert "ramair warm-up" in lines[0]

@@ -4,9 +4,12 @@ numba decides whether a cached kernel is still good from its own source file's t
 and size alone. A kernel that calls a compiled helper from another module, or bakes in
 another module's constant (the dynamics read the gust kinds from `ramair.wind`), keeps
 running the old code after that other module is edited. So every module that holds
-compiled code, or constants compiled into it, is listed in SOURCES; a hash of all their
-texts is written beside each module's cache, and when it no longer matches, that module's
-cached kernels are removed before any is loaded, and numba compiles them afresh.
+compiled code, or constants compiled into it, is listed in SOURCES; a hash of the texts of
+the module and of the SOURCES it imports, directly or through others, is written beside
+its cache, and when it no longer matches, that module's cached kernels are removed before
+any is loaded, and numba compiles them afresh. A module that does not import another is
+not recompiled when that one changes: the guidance laws are passed to the flight kernels
+at run time (`ramair.mission.gnc.laws`), so an edit to one law recompiles that law alone.
 
 A module with compiled code calls `keep_cache_current(globals())` after its last kernel;
 a new such module is added to SOURCES (a test checks that none is missing).
@@ -15,7 +18,13 @@ a new such module is added to SOURCES (a test checks that none is missing).
 from __future__ import annotations
 
 import hashlib
-from functools import lru_cache
+import re
+import sys
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from functools import cache
 from pathlib import Path
 
 #: Every module whose text can change what a compiled kernel does.
@@ -27,26 +36,55 @@ SOURCES = (
     "ramair.dynamics.two_body",
     "ramair.inflation.kernel",
     "ramair.mission.flight",
-    "ramair.mission.guidance",
+    "ramair.mission.gnc.control",
+    "ramair.mission.gnc.estimator",
+    "ramair.mission.gnc.glide",
+    "ramair.mission.gnc.laws.homing",
+    "ramair.mission.gnc.laws.none",
+    "ramair.mission.gnc.laws.phased",
+    "ramair.mission.gnc.layout",
+    "ramair.mission.gnc.navigation",
+    "ramair.mission.gnc.start",
     "ramair.mission.reduced",
     "ramair.noise",
     "ramair.turbulence",
     "ramair.wind",
 )
 STAMP_SUFFIX = ".ramair-sources"
+_IMPORT = re.compile(
+    r"^\s*(?:from\s+(ramair(?:\.\w+)*)\s+import|import\s+(ramair(?:\.\w+)*))", re.M
+)
 
 
-@lru_cache(maxsize=1)
-def sources_hash() -> str:
-    """sha256 over the texts of SOURCES, found beside this file (importing nothing: a
-    lookup through the import system would import their packages, and with them other
-    compiled modules, from inside a compiled module's import)."""
-    package = Path(__file__).resolve().parent
+def _path(name: str) -> Path:
+    """The file of module `name`, found beside this one (importing nothing: a lookup
+    through the import system would import their packages, and with them other compiled
+    modules, from inside a compiled module's import)."""
+    return Path(__file__).resolve().parent.joinpath(*name.split(".")[1:]).with_suffix(".py")
+
+
+@cache
+def depends_on(name: str) -> tuple[str, ...]:
+    """The SOURCES whose texts can change module `name`'s kernels: itself, and the SOURCES
+    it imports, directly or through other SOURCES."""
+    found, todo = {name}, [name]
+    while todo:
+        text = _path(todo.pop()).read_text(encoding="utf-8")
+        for match in _IMPORT.finditer(text):
+            other = match.group(1) or match.group(2)
+            if other in SOURCES and other not in found:
+                found.add(other)
+                todo.append(other)
+    return tuple(sorted(found))
+
+
+@cache
+def sources_hash(name: str) -> str:
+    """sha256 over the texts of `depends_on(name)`."""
     digest = hashlib.sha256()
-    for name in SOURCES:
-        path = package.joinpath(*name.split(".")[1:]).with_suffix(".py")
-        digest.update(name.encode())
-        digest.update(path.read_bytes())
+    for other in depends_on(name):
+        digest.update(other.encode())
+        digest.update(_path(other).read_bytes())
     return digest.hexdigest()
 
 
@@ -63,7 +101,7 @@ def keep_cache_current(namespace: dict) -> None:
     ]  # fmt: skip
     caches = {d._cache._cache_path for d in dispatchers if hasattr(d._cache, "_cache_path")}
     stem = Path(namespace["__file__"]).stem
-    current = sources_hash()
+    current = sources_hash(namespace["__name__"])
     for folder in map(Path, caches):
         stamp = folder / f"{stem}{STAMP_SUFFIX}"
         try:
@@ -78,3 +116,51 @@ def keep_cache_current(namespace: dict) -> None:
             stamp.write_text(current)
         except OSError:  # a read-only install: numba then cannot cache there either
             pass
+
+
+#: What a first run compiles, and about how long it takes on the README's machine (s):
+#: `ramair warm-up` after installing does it ahead (benchmarks/bench_startup.py).
+COMPILE_SECONDS = 60
+
+
+@contextmanager
+def compile_notice(after: float = 2.0, stream=None, poll: float = 0.25) -> Iterator[None]:
+    """While the body runs, say once on stderr when numba has been compiling for more than
+    `after` s — a first run's kernels take a while, and a silent wait looks like a hang.
+
+    Compiling is read off numba's global compiler lock, held while it compiles (and only
+    briefly while it loads a cached kernel), by a watcher thread that never imports numba
+    itself: a command that compiles nothing pays nothing."""
+    stop = threading.Event()
+    out = stream if stream is not None else sys.stderr
+
+    def watch() -> None:
+        held_since = None
+        while not stop.wait(poll):
+            module = sys.modules.get("numba.core.compiler_lock")
+            lock = getattr(getattr(module, "global_compiler_lock", None), "_lock", None)
+            if lock is None:
+                continue
+            free = lock.acquire(blocking=False)
+            if free:
+                lock.release()
+                held_since = None
+                continue
+            now = time.monotonic()
+            held_since = held_since if held_since is not None else now
+            if now - held_since >= after:
+                print(
+                    f"ramair: compiling the flight kernels once, about {COMPILE_SECONDS} s "
+                    "(cached after; `ramair warm-up` does it ahead)",
+                    file=out,
+                    flush=True,
+                )
+                return
+
+    watcher = threading.Thread(target=watch, name="ramair-compile-notice", daemon=True)
+    watcher.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        watcher.join(timeout=1.0)

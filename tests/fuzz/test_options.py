@@ -251,3 +251,22 @@ def test_report_options(data):
         folder = Path(tmp)
         where = data.draw(st.sampled_from(["report.html", "missing/report.html"]), label="-o")
         check(["report", str(SMALL), *_flatten(options), "-o", str(folder / where)], folder)
+
+
+@settings(max_examples=examples(6, 30))
+@given(data=st.data())
+def test_warm_up_options(data):
+    """`warm-up --examples`: folders that are not ramair's examples (missing, empty, a file,
+    junk text) end in one line and exit 2."""
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        (folder / "a-file.toml").write_text("x = 1\n")
+        where = data.draw(
+            st.sampled_from([str(folder), str(folder / "missing"), str(folder / "a-file.toml")])
+            | s.junk_text,
+            label="examples",
+        )
+        args = ["warm-up", "--examples", where]
+        if data.draw(st.booleans(), label="json"):
+            args.append("--json")
+        check(args, folder)

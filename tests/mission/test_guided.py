@@ -1,6 +1,6 @@
-"""Guided flight (`ramair.mission.flight`, `guidance`): the compiled closed loop against the
-same guidance called from Python, guided drops in calm air and in a light wind, the final
-leg into the wind, the flare, the spiral boundary, and `ramair fly`."""
+"""Guided flight (`ramair.mission.flight`, `ramair.mission.gnc`): the compiled closed loop
+against the same guidance called from Python, guided drops in calm air and in a light wind,
+the final leg into the wind, the flare, the spiral boundary, and `ramair fly`."""
 
 from __future__ import annotations
 
@@ -14,18 +14,12 @@ import pytest
 from ramair.dynamics.eom import S6
 from ramair.dynamics.protocol import build_model
 from ramair.environment import Environment
-from ramair.mission.flight import fly, guidance_params
-from ramair.mission.guidance import (
-    GP,
-    GS,
-    GUIDANCE_STATE,
-    NAV_GPS,
-    guidance_wind,
-    guide,
-    heading_rate,
-    navigate,
-    start_guidance,
-)
+from ramair.mission.flight import fly, guidance_params, law_params
+from ramair.mission.gnc.estimator import guidance_wind
+from ramair.mission.gnc.laws import law
+from ramair.mission.gnc.layout import GP, GS, GUIDANCE_STATE, NAV_GPS, NAV_SIZE
+from ramair.mission.gnc.navigation import heading_rate, navigate
+from ramair.mission.gnc.start import start_guidance
 from ramair.mission.settings import GuidanceSettings
 from ramair.system import load_system
 from ramair.wind import WindProfile
@@ -63,7 +57,7 @@ def _start(model):
 
 @pytest.mark.parametrize("gps", [False, True], ids=["true state", "gps"])
 def test_the_compiled_loop_is_the_guidance_called_from_python(small, gps):
-    """The same guidance (the compiled `guide`, called from a Python controller every
+    """The same guidance (the phased law's `steer`, called from a Python controller every
     control period through `simulate`) flies the same track as the closed loop compiled
     into the batch kernel: to 10⁻⁶ m over a whole drop."""
     from ramair.dynamics.integrate import simulate
@@ -73,7 +67,9 @@ def test_the_compiled_loop_is_the_guidance_called_from_python(small, gps):
     x0 = _start(model)
     wind = _wind(3.0, 45.0)
     gs = np.zeros(GUIDANCE_STATE.size)
-    nav = np.empty(7)
+    nav = np.empty(NAV_SIZE)
+    phased = law("phased")
+    lp = law_params(phased, ORACLE, gp)
 
     def controller(t, states):
         # GNSS navigation is given NaN for the true wind: were any guidance, navigation or
@@ -81,10 +77,10 @@ def test_the_compiled_loop_is_the_guidance_called_from_python(small, gps):
         # would part
         w = wind.at(np.array([-states[0, S6.Z]]))[0] if not gps else np.full(3, np.nan)
         if t == 0.0:
-            start_guidance(states[0], 0.0, 0.0, gp, gs)
+            start_guidance(states[0], gp, gs)
         navigate(states[0], t, gp, gs, nav)
         wn, we = guidance_wind(nav[2], w[0], w[1], gp, gs)
-        guide(nav, 0.2, wn, we, gp, gs)
+        phased.steer(nav, 0.2, wn, we, lp, gp, gs)
         return np.array([[gs[GS.BRAKE_L], gs[GS.BRAKE_R]]])
 
     python = simulate(
@@ -130,13 +126,12 @@ def test_the_touchdown_heading_is_the_canopys_and_the_course_the_payloads(small)
     canopy's ψ at touchdown, `course` the payload's track over the ground, some 16° apart
     — the drift triangle: the ground velocity is the air velocity along ψ plus the wind (to
     1°: the sideslip and the payload's swing)."""
-    from ramair.mission.guidance import LAW_NONE
-
     model, gp = small
-    gp = gp.copy()
-    gp[GP.LAW] = LAW_NONE
     wind = _wind(4.0, 270.0)
-    f = fly(model, _start(model), gp, wind=wind, duration=1200.0, touchdown_only=True)
+    f = fly(
+        model, _start(model), gp, wind=wind, duration=1200.0, touchdown_only=True,
+        guidance_law="none",
+    )  # fmt: skip
     td = f.touchdown()
     x = f.landing[0]
     assert td.heading == x[S6.PSI]
@@ -180,7 +175,7 @@ def test_gps_navigation_and_the_wind_estimate(small):
 
 
 def _ground_velocity(x):
-    from ramair.mission.guidance import ground_velocity
+    from ramair.mission.gnc.navigation import ground_velocity
 
     return ground_velocity(x)
 
@@ -292,7 +287,7 @@ def test_the_approach_is_flown_steady_and_unbraked(small):
     brakes, phases = f.brakes[0][f.valid[0]], f.phases[0][f.valid[0]]
     reach = model.payload_offset[2]
     height = -s[:, S6.Z] - reach
-    top = gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * gp[GP.TURN_MARGIN]
+    top = gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * GuidanceSettings().turn_margin
     final = phases == 2
     approach = final & (height <= top)
     start = t[np.argmax(approach)]
@@ -330,7 +325,7 @@ def test_the_turn_gain_is_scheduled_by_the_true_airspeed():
 
     from ramair.mission import load_mission
     from ramair.mission.flight import fly_mission
-    from ramair.mission.guidance import air_ratio
+    from ramair.mission.gnc.glide import air_ratio
 
     mission = load_mission(EXAMPLES / "missions" / "standard-25000ft.toml")
     mission = replace(mission, guidance=replace(mission.guidance, navigation="true"))
@@ -422,14 +417,6 @@ def test_a_batch_of_different_drops_flies_each_as_alone(small):
         fly([model, long_lines], np.stack([starts[0], starts[0]]), gp)
 
 
-def _law(gp, law: str):
-    from ramair.mission.settings import LAWS
-
-    gp = gp.copy()
-    gp[GP.LAW] = LAWS.index(law)
-    return gp
-
-
 def test_an_unguided_drop_is_the_plain_batch(small):
     """law = "none": the guided kernel with the guidance left out flies the track the
     plain batch integrator (`simulate`, no controls) flies, to rounding — the same
@@ -439,7 +426,7 @@ def test_an_unguided_drop_is_the_plain_batch(small):
     model, gp = small
     x0 = _start(model)
     wind = _wind(3.0, 45.0)
-    f = fly(model, x0, _law(gp, "none"), wind=wind, duration=1200.0, record_every=10)
+    f = fly(model, x0, gp, wind=wind, duration=1200.0, record_every=10, guidance_law="none")
     h = simulate(model, x0, 1200.0, dt=0.02, wind=wind, record_every=10)
     assert f.status[0] == h.status[0] == 1
     n = int(np.sum(f.valid[0]))
@@ -458,7 +445,7 @@ def test_the_homing_baseline_circles_the_target_at_its_turn_radius(small):
     it, a loop of a few turn radii u/r (measured 3.1 r), and lands somewhere on it (79 m);
     it keeps inside §8.3's spiral boundary, and the flare still softens the touchdown."""
     model, gp = small
-    f = fly(model, _start(model), _law(gp, "homing"), duration=1500.0, record_every=5)
+    f = fly(model, _start(model), gp, duration=1500.0, record_every=5, guidance_law="homing")
     td = f.touchdown()
     s = f.states[0][f.valid[0]]
     distance = np.hypot(s[:, S6.X], s[:, S6.Y])
@@ -511,7 +498,7 @@ def test_the_integral_wound_the_other_way_unwinds_in_a_saturated_reversal(small)
     judged by the sign of the rate asked (err·rate > 0 here) it was frozen at +0.2 rad,
     holding the brakes right and the canopy straight downwind — and an integral wound the
     same way as the error must stay held."""
-    from ramair.mission.guidance import _control
+    from ramair.mission.gnc.control import fly_rate
 
     _, gp = small
     dt = 0.2
@@ -524,7 +511,7 @@ def test_the_integral_wound_the_other_way_unwinds_in_a_saturated_reversal(small)
     gs[GS.INTEGRAL] = 0.2  # wound up by the right turn
     before = gs[GS.INTEGRAL]
     for _ in range(5):
-        _control(nav, dt, -2.0 * limit, airspeed, 0.0, gp, gs)  # asks beyond the limit
+        fly_rate(nav, dt, -2.0 * limit, airspeed, 0.0, gp, gs)  # asks beyond the limit
     err = -limit - nav[6]
     assert gs[GS.RATE_CMD] == pytest.approx(-limit)
     # unwound by ki·err·dt each period: exactly five periods' worth
@@ -532,11 +519,11 @@ def test_the_integral_wound_the_other_way_unwinds_in_a_saturated_reversal(small)
     assert gs[GS.INTEGRAL] < before - 0.01
     # wound the same way as the error (−, asked left, turning right): held while saturated
     gs[GS.INTEGRAL] = -0.1
-    _control(nav, dt, -2.0 * limit, airspeed, 0.0, gp, gs)
+    fly_rate(nav, dt, -2.0 * limit, airspeed, 0.0, gp, gs)
     assert gs[GS.INTEGRAL] == -0.1
     # not saturated: integrates whatever its sign
     gs[GS.INTEGRAL] = -0.1
-    _control(nav, dt, 0.5 * limit, airspeed, 0.0, gp, gs)
+    fly_rate(nav, dt, 0.5 * limit, airspeed, 0.0, gp, gs)
     assert gs[GS.INTEGRAL] == pytest.approx(-0.1 + gp[GP.KI] * (0.5 * limit - 0.05) * dt)
 
 
@@ -553,11 +540,14 @@ def _low_level_jet(system_file, navigation="gps", forecast_right=False):
     truth = WindProfile(heights, np.column_stack([north, east, 0 * north]))
     westerly = np.array([[0.0, 6.0, 0.0], [0.0, 6.0, 0.0]])
     forecast = truth if forecast_right else WindProfile(np.array([-100.0, 20_000.0]), westerly)
-    gp = guidance_params(model, GuidanceSettings(navigation=navigation), 0.0, forecast=forecast)
+    settings = GuidanceSettings(navigation=navigation)
+    gp = guidance_params(model, settings, 0.0, forecast=forecast)
+    lp = law_params("phased", settings, gp, forecast=forecast)  # the final planned by it
     x0, _ = model.equilibrium(0.0, h0, heading=0.0)
     x0 = x0.copy()
     x0[S6.X] = -3000.0
-    return fly(model, x0, gp, wind=truth, duration=3000.0, touchdown_only=True), truth, gp
+    f = fly(model, x0, gp, wind=truth, duration=3000.0, touchdown_only=True, lp=lp)
+    return f, truth, gp
 
 
 def test_gnss_navigation_in_a_low_level_jet_the_forecast_missed():

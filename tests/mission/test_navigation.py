@@ -1,4 +1,4 @@
-"""GNSS navigation and the onboard wind estimator (`ramair.mission.guidance`), called from
+"""GNSS navigation and the onboard wind estimator (`ramair.mission.gnc`), called from
 Python on decisions a reader can check: the filter recovers a wind error and the heading
 sensor's bias from fixes of known truth, holds still when the fixes say nothing (turns, the
 flare, asymmetric brakes, the seconds after a turn), gates an outlier, forgets with height
@@ -16,20 +16,16 @@ import pytest
 from ramair.dynamics.protocol import build_model
 from ramair.environment import Environment
 from ramair.mission.flight import guidance_params
-from ramair.mission.guidance import (
+from ramair.mission.gnc.estimator import (
     EST_SETTLE,
-    FLARE,
-    GP,
-    GS,
-    GUIDANCE_STATE,
-    HOMING,
     estimate_wind,
     forecast_at,
-    glide_airspeed,
     guidance_wind,
-    navigate_by,
     start_estimator,
 )
+from ramair.mission.gnc.glide import glide_airspeed
+from ramair.mission.gnc.layout import FLARE, GP, GS, GUIDANCE_STATE, HOMING
+from ramair.mission.gnc.navigation import navigate_by
 from ramair.mission.settings import GuidanceSettings
 from ramair.system import load_system
 from ramair.wind import WindProfile

@@ -22,7 +22,7 @@ from ramair.errors import InputError
 from ramair.mission import load_mission
 from ramair.mission import montecarlo as mc
 from ramair.mission.flight import released
-from ramair.mission.guidance import GP, LAW_NONE
+from ramair.mission.gnc.layout import GP
 from ramair.mission.reduced import (
     H_,
     PSI_,
@@ -46,10 +46,8 @@ def setup():
     return mission, r, ReducedPlant.of(r.model, r.gp, r.top)
 
 
-def _unguided(gp):
-    gp = gp.copy()
-    gp[GP.LAW] = LAW_NONE
-    return gp
+#: The keywords of a drop flown hands off (the law "none").
+UNGUIDED = {"guidance_law": "none"}
 
 
 def test_a_straight_glide_is_the_trimmed_glide(setup):
@@ -60,7 +58,7 @@ def test_a_straight_glide_is_the_trimmed_glide(setup):
     _, r, plant = setup
     x0 = start_of(r.state)
     x0[0], x0[1], x0[PSI_] = 0.0, 0.0, 0.3
-    f = fly_reduced(plant, x0, _unguided(r.gp), duration=r.duration)
+    f = fly_reduced(plant, x0, r.gp, duration=r.duration, **UNGUIDED)
     td = f.touchdown(0)
     u0, w0 = r.gp[GP.GLIDE_U], r.gp[GP.GLIDE_W]
     bottom = r.gp[GP.GROUND] + r.gp[GP.REACH]
@@ -93,7 +91,7 @@ def test_the_turn_follows_the_6dof(setup, altitude, degrees):
     lost = altitude + h.states[0][-1, S6.Z]
     x0 = start_of(x6)
     f = fly_reduced(
-        plant, x0, _unguided(r.gp), duration=60.0, brakes=(0.0, math.radians(degrees)),
+        plant, x0, r.gp, **UNGUIDED, duration=60.0, brakes=(0.0, math.radians(degrees)),
         substeps=10,
     )  # fmt: skip
     assert f.states[0, PSI_] - x0[PSI_] == pytest.approx(turned, rel=0.05)
@@ -125,7 +123,7 @@ def test_a_braked_turn_follows_the_6dof(setup, brake):
     turned = np.unwrap(h.states[0][:, S6.PSI])[-1] - x6[S6.PSI]
     x0 = start_of(x6)
     f = fly_reduced(
-        plant, x0, _unguided(r.gp), duration=60.0, brakes=(sym, sym + math.radians(20.0)),
+        plant, x0, r.gp, **UNGUIDED, duration=60.0, brakes=(sym, sym + math.radians(20.0)),
         substeps=10,
     )  # fmt: skip
     assert f.states[0, PSI_] - x0[PSI_] == pytest.approx(turned, rel=0.05)
@@ -165,7 +163,7 @@ def test_the_steps_converge(setup):
     points = []
     for sub in (1, 2, 4, 8):
         f = fly_reduced(
-            plant, x0, _unguided(r.gp), wind=r.profile, duration=r.duration, substeps=sub,
+            plant, x0, r.gp, **UNGUIDED, wind=r.profile, duration=r.duration, substeps=sub,
             brakes=(0.0, math.radians(3.0)),
         )  # fmt: skip
         points.append(np.array([f.touchdown(0).north, f.touchdown(0).east]))

@@ -52,10 +52,12 @@ def reported(options: Mapping[str, str] | None = None) -> Iterator[None]:
     warnings from the libraries underneath print as one line each, and floating-point
     warnings not at all (every printed result is checked to be finite).
     """
+    from ramair.compiled import compile_notice
+
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=r".*encountered in", category=RuntimeWarning)
         warnings.showwarning = _one_line_warning
-        with _contract(options):
+        with _contract(options), compile_notice():
             yield
 
 

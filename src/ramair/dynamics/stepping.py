@@ -101,7 +101,7 @@ def stop_code(kind, x, prm, reach):  # pragma: no cover - compiled
     return RUNNING
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def step_one(
     kind, x, t, dt, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab, kd, ksum, tmp, air, work
 ):  # pragma: no cover - compiled
@@ -139,7 +139,7 @@ def step_one(
         x[i] += dt / 6.0 * ksum[i]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _advance(
     kind, j, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab,
     rec, status, stopped_at,

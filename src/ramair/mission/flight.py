@@ -28,7 +28,9 @@ from ramair.dynamics.stepping import (
 )
 from ramair.dynamics.two_body import WORK
 from ramair.errors import AnalysisError, InputError
-from ramair.mission.guidance import (
+from ramair.mission.gnc.estimator import guidance_wind
+from ramair.mission.gnc.laws import GuidanceLaw, LawContext, law
+from ramair.mission.gnc.layout import (
     AIR_POINTS,
     AIR_STEP,
     FORECAST_POINTS,
@@ -37,19 +39,14 @@ from ramair.mission.guidance import (
     GS,
     GUIDANCE_PARAMS,
     GUIDANCE_STATE,
-    LAW_NONE,
     NAV_GPS,
+    NAV_SIZE,
     NAV_TRUE,
-    NEAR,
     PHASE_NAMES,
-    ground_velocity,
-    guidance_wind,
-    guide,
-    heading_rate,
-    navigate,
-    start_guidance,
 )
-from ramair.mission.settings import FINAL_TIME, LAWS, GuidanceSettings
+from ramair.mission.gnc.navigation import ground_velocity, heading_rate, navigate
+from ramair.mission.gnc.start import start_guidance
+from ramair.mission.settings import GuidanceSettings
 from ramair.quantities import Quantity, quantity
 from ramair.turbulence import STATE_SIZE as TURBULENCE_SIZE
 from ramair.turbulence import advance_turbulence, start_turbulence
@@ -70,13 +67,14 @@ def _turbulence(x, kd, air, dt, tz, turb_h, turb_p, scale, g):  # pragma: no cov
     air[11] = g[2]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def _fly_one(
-    kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, gstate,
-    turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status, stopped_at,
+    law, kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, lp,
+    gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status, stopped_at,
     landing, spiral,
 ):  # fmt: skip  # pragma: no cover - compiled
-    """Drop j of a batch (run_guided's body)."""
+    """Drop j of a batch (run_guided's body), flown by the guidance law `law`
+    (LAW_SIGNATURE)."""
     n = states.shape[1]
     x = states[j].copy()
     prev = x.copy()
@@ -90,15 +88,15 @@ def _fly_one(
         wind_at(0.0, -x[S6.Z], gusts[j], wind_h[j], wind_v[j], air[0:3], air[3:6], air[6:9])
     wv, wg, wr = np.empty(3), np.empty(3), np.empty(3)
     ct, cv = np.zeros(1), np.zeros((1, 2))
-    nav = np.empty(7)
+    nav = np.empty(NAV_SIZE)
     # this drop's own: gusts, guidance state and parameters, dynamics parameters, wind
-    gj, gsj, gpj, pj = gusts[j], gstate[j], gp[j], prm[j]
+    gj, gsj, gpj, lpj, pj = gusts[j], gstate[j], gp[j], lp[j], prm[j]
     wh, wvj = wind_h[j], wind_v[j]
     reach = pj[PA.REACH]
-    guided = int(gpj[GP.LAW]) != LAW_NONE  # unguided: no navigation, no guidance, no brakes
+    guided = gpj[GP.GUIDED] != 0.0  # unguided: no navigation, no guidance, no brakes
     for i in range(n):
         rec[j, 0, i] = x[i]
-    start_guidance(x, 0.0, 0.0, gpj, gsj)  # the final leg from the line flown
+    start_guidance(x, gpj, gsj)  # the final leg from the line flown
     beyond = 0.0  # s: the present spell past the spiral boundary
     for s in range(nsteps):
         t = s * dt
@@ -115,7 +113,7 @@ def _fly_one(
         if guided and s % period == 0:
             navigate(x, t, gpj, gsj, nav)
             wn, we = guidance_wind(nav[2], wv[0], wv[1], gpj, gsj)
-            guide(nav, period * dt, wn, we, gpj, gsj)
+            law(nav, period * dt, wn, we, lpj, gpj, gsj)
             cv[0, 0], cv[0, 1] = gsj[GS.BRAKE_L], gsj[GS.BRAKE_R]
             ct[0] = t
         if s == 0:
@@ -151,12 +149,14 @@ def _fly_one(
 
 @njit(cache=True, parallel=True, error_model="numpy", fastmath=FAST)
 def run_guided(
-    kind, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, gstate,
-    turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status, stopped_at,
+    law, kind, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, lp,
+    gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status, stopped_at,
     landing, spiral,
 ):  # fmt: skip  # pragma: no cover
     """Fly every drop of `states` (N × the model's state) up to `nsteps` steps of `dt` s,
-    each with its own dynamics parameters prm[j], guidance parameters gp[j], wind profile
+    guided by `law` (a compiled guidance law, LAW_SIGNATURE: `ramair.mission.gnc.laws`),
+    each with its own dynamics parameters prm[j], guidance parameters gp[j] and the law's
+    lp[j], wind profile
     (wind_h[j], wind_v[j]) and gusts, the guidance (per-drop state gstate) setting the
     brakes every `period` steps; record every `every` steps (rec, rec_brakes, rec_phase:
     [:, 0] the start; as many as they hold); on the ground, the state at touchdown into
@@ -165,8 +165,8 @@ def run_guided(
     spiral (N × 2): the time past §8.3's spiral boundary in all and its longest spell (s)."""
     for j in prange(states.shape[0]):
         _fly_one(
-            kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp,
-            gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status,
+            law, kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp,
+            lp, gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status,
             stopped_at, landing, spiral,
         )  # fmt: skip
 
@@ -220,12 +220,12 @@ def glide_air(model, altitude: float) -> float:
 
 
 def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=None) -> np.ndarray:
-    """The GUIDANCE_PARAMS vector of `settings` for `model` over ground at `ground` (m
-    MSL): the final leg's timing from the trimmed glide near the ground, the controller's
-    feedforward from the system's flown turn, the flare height from its flare response.
-    forecast: the wind the drop is planned with (anything with `at(altitude)`): the final
-    is aimed and timed by its mean over the heights the final leg flies through (without
-    it, by the wind where the canopy is)."""
+    """The shared GUIDANCE_PARAMS vector of `settings` for `model` over ground at `ground`
+    (m MSL): the glide table from the trimmed glides near the ground, the controller's
+    feedforward from the system's flown turn, the flare height from its flare response,
+    the navigation's and the wind estimator's settings. forecast: the wind the drop is
+    planned with (anything with `at(altitude)`), tabulated for the wind estimator. The
+    law's own parameters are `law_params`'."""
     from ramair.atmosphere import density
     from ramair.dynamics.turn import flown_turn
     from ramair.steady.trim import trim
@@ -245,20 +245,14 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
     u0, w0 = glides[0].u * air, glides[0].w * air
     brake = settings.flare_brake if settings.flare_brake is not None else system.brakes.max
     gp = GUIDANCE_PARAMS.zeros()
-    gp[GP.LAW] = LAWS.index(settings.law)
+    gp[GP.GUIDED] = 1.0
     # the flown turns (ISA air too): at one deflection the radius holds, the rate goes as V
     gain = turn_gain(system, low) / air
     # the tightest turn: the rate flown at the largest asymmetric deflection (the response
     # saturates: not the small deflection's gain times it), within the limits asked
     largest = min(settings.max_asym, system.brakes.max)
     tightest = abs(flown_turn(system, largest, low).turn_rate) * air
-    rate = min(settings.max_rate, tightest, settings.spiral_accel / u0)
-    radius = u0 / rate
-    half_width = settings.half_width if settings.half_width is not None else 2.0 * radius
-    final_leg = settings.final_leg if settings.final_leg is not None else FINAL_TIME * u0
-    gp[GP.FINAL_LEG], gp[GP.HALF_WIDTH] = final_leg, half_width
-    gp[GP.TURN_RATE] = rate
-    gp[GP.DEAD_BAND], gp[GP.COURSE_GAIN] = settings.dead_band, settings.course_gain
+    gp[GP.TURN_RATE] = min(settings.max_rate, tightest, settings.spiral_accel / u0)
     gp[GP.MAX_RATE], gp[GP.SPIRAL_ACCEL] = settings.max_rate, settings.spiral_accel
     gp[GP.RATE_GAIN] = gain
     gp[GP.KP], gp[GP.KI], gp[GP.MAX_ASYM] = settings.kp, settings.ki, settings.max_asym
@@ -275,7 +269,6 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
     gp[GP.GLIDE_BRAKE] = glide_brake
     for k, braked in enumerate(glides):
         gp[GP.GLIDE_U + k], gp[GP.GLIDE_W + k] = braked.u * air, braked.w * air
-    gp[GP.TURN_MARGIN], gp[GP.CALM_WIND] = settings.turn_margin, settings.calm_wind
     gp[GP.GROUND] = ground
     # the glide's true airspeed aloft over its airspeed near the ground, at one α: √(ρ/ρ(h))
     env = getattr(model, "environment", None)
@@ -284,16 +277,6 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
     rho_low = env.density(np.array([low]))[0] if env is not None else density(low)
     gp[GP.AIR_RATIO : GP.AIR_RATIO + AIR_POINTS] = np.sqrt(rho_low / np.asarray(rho, float))
     if forecast is not None:
-        layer = final_leg * w0 / u0  # the height the final leg takes, unbraked
-
-        def mean_wind(bottom, top):  # the forecast's horizontal wind over heights, m/s
-            v = np.asarray(forecast.at(ground + np.linspace(bottom, top, 41)), dtype=float)
-            return np.mean(v[:, 0]), np.mean(v[:, 1])
-
-        gp[GP.FINAL_WIND_N], gp[GP.FINAL_WIND_E] = mean_wind(0.0, layer)
-        gp[GP.FINAL_WIND_KNOWN] = 1.0
-        gp[GP.FINAL_LAYER] = layer
-        gp[GP.NEAR_WIND_N], gp[GP.NEAR_WIND_E] = mean_wind(layer, NEAR * layer)
         # the forecast the navigation's wind estimator starts from, from the ground up
         gp[GP.FORECAST_STEP] = FORECAST_STEP
         heights = ground + FORECAST_STEP * np.arange(FORECAST_POINTS)
@@ -325,6 +308,22 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
         gp[GP.EST_SIGMA_WIND] = max(settings.est_sigma_wind, UNKNOWN_WIND_SIGMA)
         gp[GP.EST_CORRELATION] = max(settings.est_correlation, UNKNOWN_WIND_CORRELATION)
     return gp
+
+
+def law_params(guidance_law, settings: GuidanceSettings, gp: np.ndarray, forecast=None):
+    """The law's own parameter vector (`guidance_law`: a GuidanceLaw or its name) from
+    `settings` and the shared parameters `gp` it was made beside (`guidance_params`: the
+    ground, the unbraked glide, the turn rate reached), with the forecast the drop is
+    planned with."""
+    chosen = law(guidance_law) if isinstance(guidance_law, str) else guidance_law
+    context = LawContext(
+        float(gp[GP.GROUND]),
+        float(gp[GP.AIRSPEED]),
+        float(gp[GP.SINK]),
+        float(gp[GP.TURN_RATE]),
+        forecast,
+    )
+    return np.asarray(chosen.parameters(settings, context), dtype=float)
 
 
 @dataclass(frozen=True)
@@ -478,6 +477,24 @@ def _winds(winds: list, n: int) -> tuple[np.ndarray, np.ndarray]:
     return h, v
 
 
+def _law_inputs(guidance_law, lp, gps: np.ndarray):
+    """The law (a GuidanceLaw) and its parameters (N × its size) for a batch whose shared
+    parameters are `gps` (N × GUIDANCE_PARAMS; their GUIDED slot set by the law)."""
+    n = gps.shape[0]
+    chosen = law(guidance_law) if isinstance(guidance_law, str) else guidance_law
+    if not isinstance(chosen, GuidanceLaw):
+        raise InputError("guidance_law", guidance_law, "must be a law's name or a GuidanceLaw")
+    if lp is None:  # each drop's own: the law's defaults for its glide and turn
+        lp = np.stack([law_params(chosen, GuidanceSettings(), g) for g in gps])
+    lps = np.asarray(lp, dtype=float)
+    size = law_params(chosen, GuidanceSettings(), gps[0]).size
+    if lps.shape[-1] != size:
+        raise InputError("lp", lps.shape, f"must be the {size} parameters of the law {chosen.name}")
+    lps = np.array(np.broadcast_to(lps, (n, size)), dtype=float, order="C")
+    gps[:, GP.GUIDED] = 1.0 if chosen.guided else 0.0
+    return chosen, lps
+
+
 def fly(
     model,
     initial: np.ndarray,
@@ -493,6 +510,8 @@ def fly(
     turbulence_scale=1.0,
     turbulence_seed=None,
     navigation_seed=None,
+    guidance_law="phased",
+    lp=None,
 ) -> GuidedFlight:
     """Fly N guided drops from `initial` (N × state, or one state: positions north-east of
     the target, m) for at most `duration` s, in one compiled call.
@@ -509,7 +528,10 @@ def fly(
     its intensities times `turbulence_scale` (one, or one per drop; 0: none) and its own
     noise from `turbulence_seed` (one per drop; default its navigation seed).
     navigation_seed: each drop's GPS noise seed (default the guidance parameters' seed +
-    the drop's index)."""
+    the drop's index).
+    guidance_law: the law flown (a name of `ramair.mission.gnc.laws.LAW_NAMES`, or a
+    GuidanceLaw); lp: its parameters, one vector or one per drop (default: the law's own
+    from the default `[guidance]`, `law_params`)."""
     from ramair.dynamics.integrate import _gusts
     from ramair.wind import WindProfile
 
@@ -530,13 +552,15 @@ def fly(
                 "drag and aerodynamic factors (with_aero_factors) may differ",
             )
     gps = np.asarray(gp, dtype=float)
-    gps = np.array(np.broadcast_to(gps, (n, gps.shape[-1])), dtype=float)
+    # C order: a copy of a broadcast view is Fortran-ordered, and the laws take C rows
+    gps = np.array(np.broadcast_to(gps, (n, gps.shape[-1])), dtype=float, order="C")
     if gps.shape[1] != GUIDANCE_PARAMS.size:
         raise InputError("gp", gps.shape, f"must be {GUIDANCE_PARAMS.size} guidance parameters")
     if navigation_seed is None:
         gps[:, GP.SEED] += np.arange(n)
     else:
         gps[:, GP.SEED] = np.asarray(_per_drop(navigation_seed, n, "navigation_seed"), float)
+    chosen, lps = _law_inputs(guidance_law, lp, gps)
     steps = round(period / dt)
     if steps < 1 or abs(steps * dt - period) > 1e-9:
         raise InputError("control_period", period, f"must be a whole number of steps of {dt:g} s")
@@ -557,6 +581,7 @@ def fly(
         turbulence, turbulence_scale, turbulence_seed, n, gps, x, float(first.params[PA.GROUND])
     )
     run_guided(
+        chosen.compiled,
         first.kind,
         x,
         dt,
@@ -569,6 +594,7 @@ def fly(
         prm,
         first.tables,
         gps,
+        lps,
         gstate,
         turb_h,
         turb_p,
@@ -605,6 +631,7 @@ class MissionFlight:
     flight: GuidedFlight = field(repr=False)
     gp: np.ndarray = field(repr=False)
     start: tuple[float, float, float]
+    lp: np.ndarray = field(default=None, repr=False)  # the law's own parameters
 
     def to_dict(self) -> dict:
         from ramair.frames import ned_to_geodetic
@@ -645,9 +672,17 @@ class MissionFlight:
                 "east_m": self.start[1],
                 "altitude_m": self.start[2],
             },
+            "law": mission.guidance.law,
             "flare_height_m": float(self.gp[GP.FLARE_HEIGHT]),
-            "final_leg_m": float(self.gp[GP.FINAL_LEG]),
+            **self._law_figures(),
         }
+
+    def _law_figures(self) -> dict:
+        """The law's own parameters that say where it flew (the phased law's final leg)."""
+        chosen = law(self.plan.mission.guidance.law)
+        if self.lp is None or "FINAL_LEG" not in chosen.params.index.__members__:
+            return {}
+        return {"final_leg_m": float(self.lp[chosen.params.index.FINAL_LEG])}
 
 
 @dataclass(frozen=True, eq=False)
@@ -665,6 +700,7 @@ class Release:
     top: float
     dt: float
     duration: float
+    lp: np.ndarray = field(default=None, repr=False)  # the law's own parameters
 
 
 def released(mission, dt: float = 0.02) -> Release:
@@ -686,12 +722,13 @@ def released(mission, dt: float = 0.02) -> Release:
     x0 = x0.copy()
     x0[S6.X], x0[S6.Y] = start
     gp = guidance_params(model, mission.guidance, env.ground, forecast=env.wind)
+    lp = law_params(mission.guidance.law, mission.guidance, gp, forecast=env.wind)
     profile = tabulated(env.wind, np.linspace(env.ground - 10.0, top + 10.0, 800))
     # time enough to glide down at the braked sink's worst, and some
     duration = (
         3.0 * (top - env.ground) / float(np.min(gp[GP.GLIDE_W : GP.GLIDE_W + GLIDE_POINTS])) + 600.0
     )
-    return Release(planned, model, x0, gp, profile, float(top), dt, duration)
+    return Release(planned, model, x0, gp, profile, float(top), dt, duration, lp)
 
 
 def fly_mission(mission, dt: float = 0.02, record_every: int = 25) -> MissionFlight:
@@ -706,6 +743,8 @@ def fly_mission(mission, dt: float = 0.02, record_every: int = 25) -> MissionFli
         dt=dt,
         period=mission.guidance.control_period,
         record_every=record_every,
+        guidance_law=mission.guidance.law,
+        lp=r.lp,
     )
     start = (float(r.state[S6.X]), float(r.state[S6.Y]), r.top)
-    return MissionFlight(r.plan, flight, r.gp, start)
+    return MissionFlight(r.plan, flight, r.gp, start, r.lp)

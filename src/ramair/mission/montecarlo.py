@@ -134,6 +134,8 @@ class Study:
             "turbulence": None if d.turbulence == "none" else Dryden(d.turbulence),
             "turbulence_seed": [float(s.turbulence_seed) for s in draws],
             "navigation_seed": [float(s.navigation_seed) for s in draws],
+            "guidance_law": self.mission.guidance.law,
+            "lp": r.lp,
         }
         if self.plant == "reduced":
             from ramair.mission.reduced import fly_reduced, start_of

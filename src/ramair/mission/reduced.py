@@ -1,5 +1,5 @@
 """A reduced-order plant for quick studies: the canopy as a kinematic glider, flown by the
-same compiled guidance and navigation (`ramair.mission.guidance`) as the 6-DOF.
+same compiled guidance and navigation (`ramair.mission.gnc`) as the 6-DOF.
 
 Its state is its position (m north and east of the target; altitude of the canopy, m
 MSL), its heading ψ (rad) and its turn rate r (rad/s, in two parts). Everything it knows
@@ -47,23 +47,21 @@ from ramair.compiled import keep_cache_current
 from ramair.dynamics.layout import Layout, Slot
 from ramair.dynamics.stepping import GROUND, wind_at
 from ramair.errors import InputError
-from ramair.mission.guidance import (
+from ramair.mission.gnc.estimator import guidance_wind
+from ramair.mission.gnc.layout import (
     FLARE,
+    G0,
     GLIDE_POINTS,
     GP,
     GS,
     GUIDANCE_PARAMS,
     GUIDANCE_STATE,
-    LAW_NONE,
-    guidance_wind,
-    guide,
-    navigate_by,
-    start_guidance_at,
+    NAV_SIZE,
 )
+from ramair.mission.gnc.navigation import navigate_by
+from ramair.mission.gnc.start import start_guidance_at
 from ramair.turbulence import STATE_SIZE as TURBULENCE_SIZE
 from ramair.turbulence import advance_turbulence, start_turbulence
-
-G0 = 9.80665
 
 REDUCED_PARAMS = Layout(
     "reduced params",
@@ -128,24 +126,24 @@ def _bilinear(x, y, xs, ys, table):  # pragma: no cover - compiled
     return low * (1.0 - fx) + high * fx
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy")
 def _fly_reduced_one(
-    j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d,
-    turn_r, turn_w, turn_u, gp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
+    law, j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d,
+    turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
     stopped_at, landing, spiral,
 ):  # fmt: skip  # pragma: no cover - compiled
     """Drop j of a batch (run_reduced's body)."""
     x = states[j].copy()
-    gpj, gsj, rpj = gp[j], gstate[j], rp[j]
+    gpj, lpj, gsj, rpj = gp[j], lp[j], gstate[j], rp[j]
     gj, wh, wvj = gusts[j], wind_h[j], wind_v[j]
     wv, wg, wr = np.empty(3), np.empty(3), np.empty(3)
-    nav = np.empty(7)
+    nav = np.empty(NAV_SIZE)
     tz, g = np.empty(TURBULENCE_SIZE), np.zeros(3)
     scale = turb_scale[j]
     if scale > 0.0:
         start_turbulence(turb_seed[j], tz)
-    guided = int(gpj[GP.LAW]) != LAW_NONE
-    start_guidance_at(x[N_], x[E_], x[H_], 0.0, 0.0, gpj, gsj)  # the final leg from the line flown
+    guided = gpj[GP.GUIDED] != 0.0
+    start_guidance_at(x[N_], x[E_], x[H_], gpj, gsj)  # the final leg from the line flown
     gsj[GS.BRAKE_L], gsj[GS.BRAKE_R] = brakes[j, 0], brakes[j, 1]
     ground = gpj[GP.GROUND] + gpj[GP.REACH]  # the canopy's altitude at touchdown
     fast, lag_fast, lag_slow = rpj[RP.TURN_FAST], rpj[RP.TURN_LAG_FAST], rpj[RP.TURN_LAG]
@@ -195,7 +193,7 @@ def _fly_reduced_one(
             if guided:
                 navigate_by(x[N_], x[E_], x[H_], vn, ve, vd, x[PSI_], r, t, gpj, gsj, nav)
                 wn, we = guidance_wind(nav[2], wv[0], wv[1], gpj, gsj)
-                guide(nav, substeps * dt, wn, we, gpj, gsj)
+                law(nav, substeps * dt, wn, we, lpj, gpj, gsj)
         h0 = x[H_]
         x[N_] += vn * dt
         x[E_] += ve * dt
@@ -224,8 +222,8 @@ def _fly_reduced_one(
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def run_reduced(
-    states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d, turn_r,
-    turn_w, turn_u, gp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
+    law, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d,
+    turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
     stopped_at, landing, spiral,
 ):  # fmt: skip  # pragma: no cover
     """Fly every drop of `states` (N × STATE_SIZE) as the kinematic glider, steps of `dt`
@@ -239,8 +237,8 @@ def run_reduced(
     on landing; spiral (N × 2) as run_guided's."""
     for j in prange(states.shape[0]):
         _fly_reduced_one(
-            j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s,
-            turn_d, turn_r, turn_w, turn_u, gp, gstate, brakes, turb_h, turb_p, turb_scale,
+            law, j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s,
+            turn_d, turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale,
             turb_seed, status, stopped_at, landing, spiral,
         )  # fmt: skip
 
@@ -262,7 +260,7 @@ def turn_response(
 
     from ramair.dynamics.inputs import ControlSchedule, Ramp
     from ramair.dynamics.integrate import simulate
-    from ramair.mission.guidance import heading_rate
+    from ramair.mission.gnc.navigation import heading_rate
 
     x0, _ = model.equilibrium(0.0, altitude)
     start = 2.0
@@ -291,7 +289,7 @@ def flare_glide(model, gp, altitude: float) -> tuple[float, float]:
     from ramair.dynamics.eom import S6
     from ramair.dynamics.inputs import ControlSchedule, Ramp
     from ramair.dynamics.integrate import simulate
-    from ramair.mission.guidance import ground_velocity
+    from ramair.mission.gnc.navigation import ground_velocity
 
     brake, rate = float(gp[GP.FLARE_BRAKE]), float(gp[GP.BRAKE_RATE])
     x0, _ = model.equilibrium(0.0, altitude)
@@ -347,7 +345,7 @@ def braked_turns(model, brakes, deflections, altitude: float, duration: float = 
     half brakes the standard system's turn rate is some 60 % of its unbraked one."""
     from ramair.dynamics.inputs import ControlSchedule, Ramp
     from ramair.dynamics.integrate import simulate
-    from ramair.mission.guidance import ground_velocity, heading_rate
+    from ramair.mission.gnc.navigation import ground_velocity, heading_rate
 
     env = model.environment
     reference = float(env.density(np.array([altitude]))[0])
@@ -527,6 +525,8 @@ def fly_reduced(
     turbulence_seed=None,
     navigation_seed=None,
     brakes=(0.0, 0.0),
+    guidance_law="phased",
+    lp=None,
 ) -> ReducedFlight:
     """Fly N drops of the reduced plant from `start` (N × STATE_SIZE, or one: m north and
     east of the target, the canopy's altitude m MSL, heading rad, the turn rate's two
@@ -535,10 +535,11 @@ def fly_reduced(
     the plant stepped `substeps` times a period; rp: REDUCED_PARAMS, one per drop (default
     the undispersed `plant.params()`); wind, turbulence and seeds as `flight.fly`'s;
     brakes: the left and right brakes (rad) the drops start with — held by an unguided one
-    (the law "none"), as a stuck toggle would hold them."""
+    (the law "none"), as a stuck toggle would hold them; guidance_law and lp as
+    `flight.fly`'s."""
     from ramair.dynamics.eom import RIGID_STATE, S6
     from ramair.dynamics.integrate import _gusts
-    from ramair.mission.flight import _per_drop, _turbulence_inputs, _winds
+    from ramair.mission.flight import _law_inputs, _per_drop, _turbulence_inputs, _winds
     from ramair.wind import WindProfile
 
     x = np.array(start, dtype=float, ndmin=2)
@@ -549,11 +550,14 @@ def fly_reduced(
         raise InputError("substeps", substeps, "must be a whole number ≥ 1")
     if not period > 0.0:
         raise InputError("control_period", period, "must be > 0 s")
-    gps = np.array(np.broadcast_to(np.asarray(gp, float), (n, GUIDANCE_PARAMS.size)), float)
+    gps = np.array(
+        np.broadcast_to(np.asarray(gp, float), (n, GUIDANCE_PARAMS.size)), float, order="C"
+    )
     if navigation_seed is None:
         gps[:, GP.SEED] += np.arange(n)
     else:
         gps[:, GP.SEED] = np.asarray(_per_drop(navigation_seed, n, "navigation_seed"), float)
+    chosen, lps = _law_inputs(guidance_law, lp, gps)
     rp = plant.params() if rp is None else np.asarray(rp, float)
     rp = np.ascontiguousarray(np.broadcast_to(rp, (n, REDUCED_PARAMS.size)), dtype=float)
     dt = period / int(substeps)
@@ -580,9 +584,9 @@ def fly_reduced(
         plant.turn_rate, plant.turn_sink, plant.turn_speed,
     )  # fmt: skip
     run_reduced(
-        x, dt, round(duration / dt), int(substeps), _gusts(None, n), wind_h, wind_v, rp,
-        *(np.ascontiguousarray(a, dtype=float) for a in tables), gps,
-        np.zeros((n, GUIDANCE_STATE.size)), held, turb_h, turb_p, turb_scale, turb_seed,
+        chosen.compiled, x, dt, round(duration / dt), int(substeps), _gusts(None, n), wind_h,
+        wind_v, rp, *(np.ascontiguousarray(a, dtype=float) for a in tables), gps,
+        lps, np.zeros((n, GUIDANCE_STATE.size)), held, turb_h, turb_p, turb_scale, turb_seed,
         status, stopped, landing, spiral,
     )  # fmt: skip
     return ReducedFlight(status, stopped, landing, spiral[:, 0], spiral[:, 1], x)

@@ -9,6 +9,7 @@ from dataclasses import dataclass, replace
 from typing import ClassVar
 
 from ramair.errors import InputError, check_keys
+from ramair.mission.gnc.laws import LAW_NAMES
 
 #: The time step of a guided drop (s).
 GUIDED_DT = 0.02
@@ -18,11 +19,9 @@ CONTROL_KEYS = frozenset(
 )
 
 
-#: The guidance laws of `[guidance] law`: the phased law (homing, S-turns, a final into the
-#: wind, the flare); the reference's baseline, homing on the target with a dead band and a
-#: fixed turn rate outside it (Li & Lin's non-proportional homing, §1), and the flare; and
-#: none — the brakes left alone from release to the ground, an unguided drop.
-LAWS = ("phased", "homing", "none")
+#: The guidance laws of `[guidance] law`: every law of the registry (`ramair.mission.gnc.laws`;
+#: docs/guidance.md says what each does).
+LAWS = LAW_NAMES
 
 #: `[navigation] source`: GNSS fixes and the onboard wind estimator (what a canopy has), or
 #: the true state and the true wind at the canopy — an oracle, said so in every output.

@@ -9,7 +9,7 @@ import numpy as np
 
 from ramair.dynamics.eom import S6
 from ramair.frames import body_to_ned, ned_to_geodetic
-from ramair.mission.guidance import PHASE_NAMES
+from ramair.mission.gnc.layout import PHASE_NAMES
 
 
 def track_columns(result) -> dict[str, list]:

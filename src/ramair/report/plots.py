@@ -269,7 +269,7 @@ def flight_figure(cols: dict, result, title: str = ""):
     fig = plt.figure(figsize=(12, 8))
     grid = fig.add_gridspec(3, 2, width_ratios=(1.1, 1))
     ax = fig.add_subplot(grid[:, 0])
-    from ramair.mission.guidance import PHASE_NAMES
+    from ramair.mission.gnc.layout import PHASE_NAMES
 
     flown = [(k, name) for k, name in enumerate(PHASE_NAMES) if np.any(phase == name)]
     for k, name in flown:
