@@ -487,7 +487,7 @@ def _law_inputs(guidance_law, lp, gps: np.ndarray):
     if lp is None:  # each drop's own: the law's defaults for its glide and turn
         lp = np.stack([law_params(chosen, GuidanceSettings(), g) for g in gps])
     lps = np.asarray(lp, dtype=float)
-    size = law_params(chosen, GuidanceSettings(), gps[0]).size
+    size = max(chosen.params.size, 1)  # a law without parameters takes a row of one
     if lps.shape[-1] != size:
         raise InputError("lp", lps.shape, f"must be the {size} parameters of the law {chosen.name}")
     lps = np.array(np.broadcast_to(lps, (n, size)), dtype=float, order="C")
