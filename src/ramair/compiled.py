@@ -39,6 +39,7 @@ SOURCES = (
     "ramair.mission.gnc.control",
     "ramair.mission.gnc.estimator",
     "ramair.mission.gnc.glide",
+    "ramair.mission.gnc.laws.course",
     "ramair.mission.gnc.laws.homing",
     "ramair.mission.gnc.laws.none",
     "ramair.mission.gnc.laws.phased",

@@ -55,6 +55,7 @@ class GuidanceSettings:
     turn_margin: float = 8.0
     calm_wind: float = 0.5
     glide_brake: float = 0.5  # of full brakes: the final's glide control's range
+    course: float | None = None  # rad: the law "course"'s ground course (it needs one)
     # [navigation]: "gps" (GNSS fixes and the onboard wind estimator, the default) or
     # "true" (the oracle: the true state and the true wind at the canopy). The GNSS model's
     # defaults are a single-frequency receiver of the u-blox M8 class (docs/guidance.md)
@@ -96,9 +97,10 @@ class GuidanceSettings:
         ("turn_margin", "turn_margin_s", 0.0, 120.0, "s"),
         ("calm_wind", "calm_wind_m_s", 0.0, 20.0, "m/s"),
         ("glide_brake", "glide_brake_fraction", 0.0, 1.0, ""),
+        ("course", "course_deg", 0.0, 360.0, "deg"),
     )
     DEGREES: ClassVar[frozenset] = frozenset(
-        {"dead_band", "max_rate", "max_asym", "brake_rate", "flare_brake"}
+        {"dead_band", "max_rate", "max_asym", "brake_rate", "flare_brake", "course"}
     )
 
     #: The `[navigation]` table: (field, key, low, high, unit), beside `source`.

@@ -24,6 +24,7 @@ LAWS = {
     "phased": "ramair.mission.gnc.laws.phased",
     "homing": "ramair.mission.gnc.laws.homing",
     "none": "ramair.mission.gnc.laws.none",
+    "course": "ramair.mission.gnc.laws.course",
 }
 LAW_NAMES = tuple(LAWS)
 

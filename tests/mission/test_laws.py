@@ -1,0 +1,146 @@
+"""The guidance laws of the registry (`ramair.mission.gnc.laws`), called from Python on
+decisions a reader can check, and flown: the law `course`, added by the recipe of
+docs/guidance.md ("Adding a guidance law")."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ramair.dynamics.eom import S6
+from ramair.dynamics.protocol import build_model
+from ramair.environment import Environment
+from ramair.errors import InputError
+from ramair.mission.flight import fly, guidance_params, law_params
+from ramair.mission.gnc.laws import LAW_NAMES, law
+from ramair.mission.gnc.layout import (
+    FLARE,
+    GP,
+    GS,
+    GUIDANCE_PARAMS,
+    GUIDANCE_STATE,
+    HOMING,
+    NAV_SIZE,
+)
+from ramair.mission.settings import GuidanceSettings
+from ramair.system import load_system
+from ramair.wind import WindProfile
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+H0 = 3000.0
+#: The course law's tests fly the oracle: what they check is the law's decisions.
+COURSE = GuidanceSettings(law="course", course=math.radians(90.0), navigation="true")
+
+
+@pytest.fixture(scope="module")
+def small():
+    system = load_system(EXAMPLES / "small-36m2.toml")
+    model = build_model(system, "6dof", H0, environment=Environment(ground=0.0))
+    gp = guidance_params(model, COURSE, 0.0)
+    return model, gp, law_params("course", COURSE, gp)
+
+
+def _nav(course_deg: float, altitude: float = H0, speed: float = 10.0) -> np.ndarray:
+    """A navigation solution: at the target's north, flying `course_deg` over the ground,
+    not turning."""
+    nav = np.zeros(NAV_SIZE)
+    a = math.radians(course_deg)
+    nav[2], nav[3], nav[4] = altitude, speed * math.cos(a), speed * math.sin(a)
+    return nav
+
+
+def test_every_law_answers_the_registry():
+    """Every name of the registry is a law of its own name, with a compiled entry, and an
+    unknown name is refused naming the field."""
+    assert set(LAW_NAMES) >= {"phased", "homing", "none", "course"}
+    for name in LAW_NAMES:
+        assert law(name).name == name
+        assert law(name).compiled is not None
+    with pytest.raises(InputError, match=r"guidance\.law"):
+        law("spiral")
+
+
+def test_the_course_law_turns_toward_its_course_and_the_shorter_way(small):
+    """Flying north with the course east (90°): a right turn is asked at the course gain
+    times the error, capped by the spiral boundary, and the right brake is pulled; flying
+    at 135° (the course 45° to its left) a left turn and the left brake."""
+    _, gp, lp = small
+    gs = np.zeros(GUIDANCE_STATE.size)
+    steer = law("course").steer
+    for _ in range(20):
+        steer(_nav(0.0), 0.2, 0.0, 0.0, lp, gp, gs)
+    limit = min(gp[GP.MAX_RATE], 0.85 * gp[GP.SPIRAL_ACCEL] / 10.0)
+    assert gs[GS.RATE_CMD] == pytest.approx(min(COURSE.course_gain * math.pi / 2, limit))
+    assert gs[GS.BRAKE_R] > 0.0 == gs[GS.BRAKE_L]
+    assert gs[GS.PHASE] == HOMING
+    gs = np.zeros(GUIDANCE_STATE.size)
+    for _ in range(20):
+        steer(_nav(135.0), 0.2, 0.0, 0.0, lp, gp, gs)
+    assert gs[GS.RATE_CMD] < 0.0
+    assert gs[GS.BRAKE_L] > 0.0 == gs[GS.BRAKE_R]
+
+
+def test_the_course_law_asks_nothing_on_its_course_and_flares_at_the_flare_height(small):
+    """On the course (within the dead band) no turn is asked and the brakes stay off; at
+    the flare height both brakes are pulled toward the flare's, evenly, and the phase is
+    FLARE from then on."""
+    _, gp, lp = small
+    steer = law("course").steer
+    gs = np.zeros(GUIDANCE_STATE.size)
+    for _ in range(10):
+        steer(_nav(89.0), 0.2, 0.0, 0.0, lp, gp, gs)
+    assert gs[GS.RATE_CMD] == 0.0
+    low = gp[GP.GROUND] + gp[GP.REACH] + 0.5 * gp[GP.FLARE_HEIGHT]
+    for _ in range(10):
+        steer(_nav(0.0, altitude=low), 0.2, 0.0, 0.0, lp, gp, gs)
+    assert gs[GS.PHASE] == FLARE
+    assert gs[GS.RATE_CMD] == 0.0  # no turn in the flare, off course as it is
+    assert gs[GS.BRAKE_L] == pytest.approx(gs[GS.BRAKE_R], abs=1e-12)
+    assert gs[GS.BRAKE_L] > 0.5 * gp[GP.FLARE_BRAKE]
+
+
+def test_the_course_law_needs_its_course():
+    """Without `[guidance] course_deg` the law is refused naming the key."""
+    with pytest.raises(InputError, match="course_deg"):
+        law_params("course", GuidanceSettings(law="course"), guidance_params_stub())
+
+
+def guidance_params_stub() -> np.ndarray:
+    gp = GUIDANCE_PARAMS.zeros()
+    gp[GP.AIRSPEED], gp[GP.SINK], gp[GP.TURN_RATE] = 10.0, 3.0, 0.2
+    return gp
+
+
+def test_a_drop_flown_by_the_course_law_holds_its_course(small):
+    """The small system released heading north, the course east, in a 4 m/s wind from
+    the south: it turns onto the course and holds it over the ground, the wind crossing
+    it (the course from GNSS velocity, not the heading: the canopy crabs into the wind),
+    within 3° over the last two thirds of the descent, and lands."""
+    model, gp, lp = small
+    wind = WindProfile(np.array([-100.0, 20_000.0]), np.array([[4.0, 0, 0], [4.0, 0, 0]]))
+    x0, _ = model.equilibrium(0.0, H0, heading=0.0)
+    f = fly(model, x0, gp, wind=wind, duration=1500.0, record_every=25, guidance_law="course",
+            lp=lp)  # fmt: skip
+    assert f.status[0] == 1
+    s = f.states[0][f.valid[0]]
+    late = s[len(s) // 3 : -5]
+    from ramair.mission.gnc.navigation import ground_velocity
+
+    courses = np.array([math.degrees(math.atan2(*ground_velocity(x)[1::-1])) for x in late])
+    assert np.max(np.abs(courses - 90.0)) < 3.0
+    headings = np.degrees(late[:, S6.PSI]) % 360.0
+    assert np.median(headings) > 95.0  # crabbed into the wind from the south
+
+
+def test_a_mission_file_sets_the_course():
+    """`[guidance] law = "course"` with `course_deg` reads from a mission's tables, in
+    degrees; out of 0–360 it is refused naming the key."""
+    s = GuidanceSettings.from_tables({"law": "course", "course_deg": 270.0}, {})
+    assert s.law == "course" and s.course == pytest.approx(math.radians(270.0))
+    with pytest.raises(InputError, match=r"guidance\.course_deg"):
+        GuidanceSettings.from_tables({"law": "course", "course_deg": 400.0}, {})
+    assert replace(s, course=None).course is None
