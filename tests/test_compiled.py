@@ -60,7 +60,7 @@ def test_every_module_with_cached_kernels_is_a_source():
     compiled = {
         "ramair." + ".".join(p.relative_to(SRC / "ramair").with_suffix("").parts)
         for p in (SRC / "ramair").rglob("*.py")
-        if re.search(r"(njit|cfunc)\([^)]*cache=True", p.read_text())
+        if re.search(r"@(njit|cfunc)\([^)]*cache=True", p.read_text())
     }
     assert compiled <= set(SOURCES), compiled - set(SOURCES)
     for name in compiled:

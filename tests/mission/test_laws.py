@@ -144,3 +144,150 @@ def test_a_mission_file_sets_the_course():
     with pytest.raises(InputError, match=r"guidance\.course_deg"):
         GuidanceSettings.from_tables({"law": "course", "course_deg": 400.0}, {})
     assert replace(s, course=None).course is None
+
+
+# --- the phased law's decisions -------------------------------------------------------------
+
+ORACLE = GuidanceSettings(navigation="true")
+
+
+@pytest.fixture(scope="module")
+def phased(small):
+    from ramair.mission.gnc.laws.phased import PP
+
+    model, _, _ = small
+    gp = guidance_params(model, ORACLE, 0.0)
+    return gp, law_params("phased", ORACLE, gp), PP
+
+
+def _start(gp, n: float, e: float, h: float = H0) -> np.ndarray:
+    from ramair.mission.gnc.start import start_guidance_at
+
+    gs = np.zeros(GUIDANCE_STATE.size)
+    start_guidance_at(n, e, h, gp, gs)
+    return gs
+
+
+def _at(n, e, h, course_deg, speed=10.0):
+    nav = _nav(course_deg, h, speed)
+    nav[0], nav[1] = n, e
+    return nav
+
+
+def test_the_phased_law_homes_on_the_loiter_point_then_loiters(phased):
+    """Released 4 km north of the target in calm air: the final leg's line is the line to
+    the target (south), the loiter point L its length north of the target; far from L it
+    homes (the course asked is the bearing to L), within a half width of L with height to
+    spare it loiters."""
+    gp, lp, PP = phased
+    steer = law("phased").steer
+    gs = _start(gp, 4000.0, 0.0)
+    assert (gs[GS.FINAL_N], gs[GS.FINAL_E]) == (-1.0, 0.0)
+    assert gs[GS.PHASE] == HOMING
+    steer(_at(4000.0, 500.0, H0, 180.0), 0.2, 0.0, 0.0, lp, gp, gs)
+    assert gs[GS.PHASE] == HOMING
+    leg = lp[PP.FINAL_LEG]
+    assert gs[GS.COURSE_CMD] == pytest.approx(math.atan2(0.0 - 500.0, leg - 4000.0))
+    steer(_at(leg + 0.5 * lp[PP.HALF_WIDTH], 0.0, H0, 180.0), 0.2, 0.0, 0.0, lp, gp, gs)
+    assert gs[GS.PHASE] == 1  # LOITER
+
+
+def test_the_phased_law_turns_onto_the_final_when_the_height_left_is_what_it_needs(phased):
+    """At the loiter point with less height than the final leg needs (its glide at the
+    middle brake over the distance, and the turn margin at the sink), it is in its final;
+    with more, it loiters on."""
+    from ramair.mission.gnc.glide import glide_height
+    from ramair.mission.gnc.layout import GLIDE_POINTS
+
+    gp, lp, PP = phased
+    steer = law("phased").steer
+    leg = lp[PP.FINAL_LEG]
+    # flying along the final line (south) at L: no turn toward the target to count
+    needed = glide_height(gp, GLIDE_POINTS // 2, 0.0, leg) + gp[GP.SINK] * lp[PP.TURN_MARGIN]
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    for height, phase in ((needed + 50.0, 1), (needed - 5.0, 2)):  # LOITER, FINAL
+        gs = _start(gp, 4000.0, 0.0)
+        gs[GS.PHASE] = 1.0
+        steer(_at(leg, 0.0, ground + height, 180.0), 0.2, 0.0, 0.0, lp, gp, gs)
+        assert gs[GS.PHASE] == phase, height
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_an_s_turn_reverses_through_the_final_direction(phased, side):
+    """Loitering past the half width on one side of the wind line, flying away from it,
+    the S-turn reverses: the side flips, and the turn asked is the one through the final
+    direction (south here) — left from the west side flying west, right from the east side
+    flying east — not the shorter way round, which would turn it back through the north."""
+    gp, lp, PP = phased
+    steer = law("phased").steer
+    leg, half = lp[PP.FINAL_LEG], lp[PP.HALF_WIDTH]
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE], gs[GS.SIDE] = 1.0, side
+    # the final direction is south: its right is west, so side +1 flies to the west
+    east = -side * (half + 20.0)
+    course = 270.0 if side > 0 else 90.0
+    steer(_at(leg, east, H0, course), 0.2, 0.0, 0.0, lp, gp, gs)
+    assert gs[GS.SIDE] == -side
+    assert np.sign(gs[GS.RATE_CMD]) == -side  # + turns right
+
+
+def test_the_phased_law_out_of_reach_flies_its_final_unbraked_to_the_target(phased):
+    """Far from the target and low (no loiter, the final leg itself out of reach): it is
+    in its final at once, aims at the target along the final line and pulls no glide
+    brakes — the unbraked glide is its longest."""
+    gp, lp, _ = phased
+    steer = law("phased").steer
+    gs = _start(gp, 4000.0, 0.0)
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    for _ in range(10):
+        steer(_at(4000.0, 0.0, ground + 200.0, 180.0), 0.2, 0.0, 0.0, lp, gp, gs)
+    assert gs[GS.PHASE] == 2  # FINAL
+    assert abs(math.cos(gs[GS.COURSE_CMD]) + 1.0) < 1e-4  # south, to the target
+    assert gs[GS.BRAKE_L] == gs[GS.BRAKE_R] == 0.0
+
+
+def test_the_phased_law_flares_at_the_flare_height(phased):
+    """At the flare height the phase is FLARE and both brakes go toward the flare's."""
+    gp, lp, _ = phased
+    steer = law("phased").steer
+    gs = _start(gp, 10.0, 0.0, 0.0)
+    gs[GS.PHASE] = 2.0
+    low = gp[GP.GROUND] + gp[GP.REACH] + 0.5 * gp[GP.FLARE_HEIGHT]
+    for _ in range(10):
+        steer(_at(10.0, 0.0, low, 180.0), 0.2, 0.0, 0.0, lp, gp, gs)
+    assert gs[GS.PHASE] == FLARE
+    assert min(gs[GS.BRAKE_L], gs[GS.BRAKE_R]) > 0.5 * gp[GP.FLARE_BRAKE]
+
+
+def test_far_past_the_target_in_a_wind_the_final_turns_back(phased):
+    """In its final into a wind from the south, past the target by more than a half width
+    along the line (the wind turned since the final began): the course asked is back to
+    the target, not on along the line."""
+    gp, lp, PP = phased
+    steer = law("phased").steer
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE] = 2.0
+    gs[GS.FINAL_N], gs[GS.FINAL_E] = -1.0, 0.0  # the final flies south, into a southerly
+    past = -(lp[PP.HALF_WIDTH] + 200.0)  # south of the target, beyond it along the line
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    steer(_at(past, 0.0, ground + 300.0, 180.0), 0.2, 3.0, 0.0, lp, gp, gs)
+    assert gs[GS.COURSE_CMD] == pytest.approx(0.0, abs=math.radians(1.0))  # north, back
+
+
+def test_the_homing_law_turns_at_the_largest_rate_outside_its_dead_band(small):
+    """Homing: the course to the target off by more than the dead band, the largest rate
+    asked inside the spiral boundary, toward it; inside the dead band none."""
+    model, _, _ = small
+    settings = GuidanceSettings(law="homing", navigation="true")
+    gp = guidance_params(model, settings, 0.0)
+    lp = law_params("homing", settings, gp)
+    steer = law("homing").steer
+    gs = _start(gp, 4000.0, 0.0)
+    steer(_at(4000.0, 0.0, H0, 90.0), 0.2, 0.0, 0.0, lp, gp, gs)  # target to its right
+    limit = min(gp[GP.MAX_RATE], 0.85 * gp[GP.SPIRAL_ACCEL] / 10.0)
+    assert gs[GS.RATE_CMD] == pytest.approx(limit)
+    assert gs[GS.BRAKE_R] > 0.0 == gs[GS.BRAKE_L]
+    steer(_at(4000.0, 0.0, H0, 181.0), 0.2, 0.0, 0.0, lp, gp, gs)  # within 2°
+    assert gs[GS.RATE_CMD] == 0.0
+    steer(_at(4000.0, 0.0, H0, 270.0), 0.2, 0.0, 0.0, lp, gp, gs)  # to its left
+    assert gs[GS.RATE_CMD] == pytest.approx(-limit)

@@ -60,6 +60,20 @@ class GuidanceLaw:
     guided: bool = True
 
 
+def compile_law(steer, entry):
+    """A law's compiled entry, as the kernels take it: `entry` (a module-level function of
+    the law's module that calls its `steer`) compiled as a numba cfunc of LAW_SIGNATURE and
+    cached; with numba's JIT off (NUMBA_DISABLE_JIT=1: the laws run as plain Python, as the
+    kernels then do), `steer` itself."""
+    from numba import cfunc, config
+
+    from ramair.mission.gnc.layout import LAW_SIGNATURE
+
+    if config.DISABLE_JIT:
+        return steer
+    return cfunc(LAW_SIGNATURE, cache=True)(entry)
+
+
 def law(name: str) -> GuidanceLaw:
     """The law called `name` (one of LAW_NAMES)."""
     if name not in LAWS:

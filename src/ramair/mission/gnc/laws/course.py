@@ -5,15 +5,15 @@ No target: a test flight's straight legs, a drop whose guidance is to hold a lin
 from __future__ import annotations
 
 import numpy as np
-from numba import cfunc, njit
+from numba import njit
 
 from ramair.compiled import keep_cache_current
 from ramair.dynamics.layout import Layout, Slot
 from ramair.errors import InputError
 from ramair.mission.gnc.control import fly_rate
 from ramair.mission.gnc.glide import wrap
-from ramair.mission.gnc.laws import GuidanceLaw
-from ramair.mission.gnc.layout import FLARE, GP, GS, HOMING, LAW_SIGNATURE
+from ramair.mission.gnc.laws import GuidanceLaw, compile_law
+from ramair.mission.gnc.layout import FLARE, GP, GS, HOMING
 
 PARAMS = Layout(
     "course law params",
@@ -53,9 +53,11 @@ def steer(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - co
     gs[GS.PHASE] = phase
 
 
-@cfunc(LAW_SIGNATURE, cache=True)
-def compiled(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - compiled
+def _entry(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - compiled
     steer(nav, dt_control, wind_n, wind_e, lp, gp, gs)
+
+
+compiled = compile_law(steer, _entry)
 
 
 LAW = GuidanceLaw(

@@ -5,14 +5,14 @@ it none; no energy management, no final leg; the flare at the flare height."""
 from __future__ import annotations
 
 import numpy as np
-from numba import cfunc, njit
+from numba import njit
 
 from ramair.compiled import keep_cache_current
 from ramair.dynamics.layout import Layout, Slot
 from ramair.mission.gnc.control import actuate, rate_limit
 from ramair.mission.gnc.glide import air_ratio, wrap
-from ramair.mission.gnc.laws import GuidanceLaw
-from ramair.mission.gnc.layout import FLARE, GP, GS, LAW_SIGNATURE
+from ramair.mission.gnc.laws import GuidanceLaw, compile_law
+from ramair.mission.gnc.layout import FLARE, GP, GS
 
 PARAMS = Layout(
     "homing law params",
@@ -50,9 +50,11 @@ def steer(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - co
     gs[GS.PHASE] = phase
 
 
-@cfunc(LAW_SIGNATURE, cache=True)
-def compiled(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - compiled
+def _entry(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - compiled
     steer(nav, dt_control, wind_n, wind_e, lp, gp, gs)
+
+
+compiled = compile_law(steer, _entry)
 
 
 LAW = GuidanceLaw(

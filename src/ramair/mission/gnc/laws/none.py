@@ -4,12 +4,12 @@ release (an unguided drop)."""
 from __future__ import annotations
 
 import numpy as np
-from numba import cfunc, njit
+from numba import njit
 
 from ramair.compiled import keep_cache_current
 from ramair.dynamics.layout import Layout
-from ramair.mission.gnc.laws import GuidanceLaw
-from ramair.mission.gnc.layout import GS, LAW_SIGNATURE, UNGUIDED
+from ramair.mission.gnc.laws import GuidanceLaw, compile_law
+from ramair.mission.gnc.layout import GS, UNGUIDED
 
 PARAMS = Layout("none law params", ())
 
@@ -25,9 +25,11 @@ def steer(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - co
     gs[GS.PHASE] = UNGUIDED
 
 
-@cfunc(LAW_SIGNATURE, cache=True)
-def compiled(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - compiled
+def _entry(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - compiled
     steer(nav, dt_control, wind_n, wind_e, lp, gp, gs)
+
+
+compiled = compile_law(steer, _entry)
 
 
 LAW = GuidanceLaw("none", "unguided: the brakes held", PARAMS, parameters, steer, compiled, False)

@@ -12,13 +12,13 @@ it has height to spare; FLARE pulls both brakes at the flare height.
 from __future__ import annotations
 
 import numpy as np
-from numba import cfunc, njit
+from numba import njit
 
 from ramair.compiled import keep_cache_current
 from ramair.dynamics.layout import Layout, Slot
 from ramair.mission.gnc.control import fly_rate
 from ramair.mission.gnc.glide import glide_brake, glide_height, glide_speed2, wrap
-from ramair.mission.gnc.laws import GuidanceLaw
+from ramair.mission.gnc.laws import GuidanceLaw, compile_law
 from ramair.mission.gnc.layout import (
     FINAL,
     FLARE,
@@ -27,7 +27,6 @@ from ramair.mission.gnc.layout import (
     GP,
     GS,
     HOMING,
-    LAW_SIGNATURE,
     LOITER,
 )
 from ramair.mission.settings import FINAL_TIME
@@ -257,9 +256,11 @@ def steer(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - co
     gs[GS.PHASE] = phase
 
 
-@cfunc(LAW_SIGNATURE, cache=True)
-def compiled(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - compiled
+def _entry(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - compiled
     steer(nav, dt_control, wind_n, wind_e, lp, gp, gs)
+
+
+compiled = compile_law(steer, _entry)
 
 
 LAW = GuidanceLaw(
