@@ -130,8 +130,8 @@ def _guidance_calls(x, t0, reps, gusts, wind_h, wind_v, gp, lp, gs, nav):  # pra
 def guidance_call_cost(model, gp, x0) -> float:
     """Time (s) of one control period's guidance, compiled, on one thread."""
     from ramair.dynamics.integrate import _gusts
+    from ramair.environment.wind import WindProfile
     from ramair.mission.flight import _winds
-    from ramair.wind import WindProfile
 
     wind_h, wind_v = _winds([WindProfile.calm()], 1)
     gusts = _gusts(None, 1)[0]

@@ -11,8 +11,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 from _timing import median_time
 
+from ramair.environment.wind import read_wyoming
 from ramair.mission import load_mission, plan
-from ramair.wind import read_wyoming
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
@@ -54,7 +54,7 @@ def forecasts(folder: Path) -> None:
     3 times, u, v, t, gh, q; written as netCDF (and GRIB2 if eccodes is installed)."""
     import xarray as xr
 
-    from ramair.wind import read_forecast
+    from ramair.environment.wind import read_forecast
 
     levels = np.array([1000, 975, 950, 925, 900, 850, 800, 750, 700, 650, 600, 550, 500, 450,
                        400, 350, 300, 250, 200, 150, 100, 70, 50, 40, 30, 20, 15, 10, 7, 5, 3.0],

@@ -112,11 +112,15 @@ def mutants(source: str):
 
 
 def _run(tree: Path, cache: Path, tests: list[str]) -> bool:
-    """Whether the tests pass against the source tree `tree`."""
-    env = {**os.environ, "PYTHONPATH": str(tree), "NUMBA_CACHE_DIR": str(cache)}
+    """Whether the tests pass against the source tree `tree` (its src/ and tests/)."""
+    env = {
+        **os.environ,
+        "PYTHONPATH": f"{tree / 'src'}{os.pathsep}{tree}",
+        "NUMBA_CACHE_DIR": str(cache),
+    }
     cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
     try:
-        done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, timeout=TIMEOUT)
+        done = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, timeout=TIMEOUT)
     except subprocess.TimeoutExpired:
         return False
     return done.returncode == 0
@@ -140,7 +144,7 @@ def main() -> None:
             trees.append((tree, Path(folder) / f"cache{w}"))
         for module in args.modules:
             tests = TARGETS[module]
-            source = (ROOT / "src" / module).read_text()
+            source = (trees[0][0] / "src" / module).read_text()
             for tree, cache in trees:  # warm each copy's cache; the tests must pass unmutated
                 if not _run(tree, cache, tests):
                     raise SystemExit(f"{module}: its tests fail unmutated")
@@ -152,7 +156,7 @@ def main() -> None:
             def judge(item, free=free, module=module, tests=tests, source=source):
                 line, what, text = item
                 tree, cache = free.pop()
-                path = tree / module
+                path = tree / "src" / module
                 try:
                     path.write_text(text)
                     return line, what, not _run(tree, cache, tests)

@@ -43,7 +43,7 @@ def test_editing_a_module_recompiles_the_kernels_of_another(tmp_path):
     before = _probe(tmp_path)  # compiles and caches eom's kernels
     again = _probe(tmp_path)  # from the cache
     assert before == again == pytest.approx(2.0)  # 1-cosine at a quarter of 10 s: 4·½(1 − cos π/2)
-    wind = tmp_path / "ramair" / "wind.py"
+    wind = tmp_path / "ramair" / "environment" / "wind.py"
     text = wind.read_text()
     assert "GUST_STEP, GUST_ONE_MINUS_COSINE = 0, 1" in text
     wind.write_text(
@@ -79,7 +79,7 @@ def test_a_law_is_compiled_apart_from_the_flight_kernels():
     assert "ramair.mission.gnc.control" in depends_on("ramair.mission.gnc.laws.phased")
     assert "ramair.dynamics.eom" in depends_on("ramair.mission.flight")
     assert "ramair.dynamics.eom" not in depends_on("ramair.mission.gnc.laws.phased")
-    assert "ramair.wind" in depends_on("ramair.dynamics.stepping")  # through an import chain
+    assert "ramair.environment.wind" in depends_on("ramair.dynamics.stepping")
 
 
 def test_the_compile_notice_speaks_only_while_numba_compiles():

@@ -10,9 +10,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from ramair.environment.forecast_error import ForecastError, sample_generator
+from ramair.environment.wind import WindProfile
 from ramair.errors import InputError
-from ramair.forecast_error import ForecastError, sample_generator
-from ramair.wind import WindProfile
 
 SIGMA, LENGTH = 2.0, 800.0
 N = 4000

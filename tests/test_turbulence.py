@@ -1,5 +1,5 @@
-"""Dryden turbulence (`ramair.turbulence`): the generated gusts have the Dryden spectra and
-variances within sampling error; each trajectory's gusts are its own seed's."""
+"""Dryden turbulence (`ramair.environment.turbulence`): the generated gusts have the Dryden
+spectra and variances within sampling error; each trajectory's gusts are its own seed's."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.signal import welch
 
-from ramair.turbulence import dryden_series
+from ramair.environment.turbulence import dryden_series
 
 SPEED, DT = 15.0, 0.02  # m/s, s
 SIGMA = np.array([1.5, 1.2, 0.8])  # m/s: along, across, down
@@ -93,7 +93,7 @@ def test_the_dryden_tables_follow_mil_f_8785c():
     """Low altitude (at 500 ft: L_u = 500/(0.177 + 0.000823·500)^1.2 = 944.66 ft, σ_u/σ_w =
     1/0.5885^0.4 = 1.236, σ_w = 0.1 W20, L_w = h); medium/high altitude from Fig. 7's curves
     with L = 1750 ft (moderate at 25,000 ft: 6.6 ft/s); continuous through 1000–2000 ft."""
-    from ramair.turbulence import FOOT, KNOT, Dryden
+    from ramair.environment.turbulence import FOOT, KNOT, Dryden
 
     light = Dryden("light")
     p = light.at(np.array([500.0 * FOOT]))[0]
@@ -115,8 +115,8 @@ def test_the_dryden_tables_follow_mil_f_8785c():
 
 @pytest.mark.parametrize(("level", "field"), [("stormy", "level"), ("light", "w20")])
 def test_bad_turbulence_values_are_refused_by_name(level, field):
+    from ramair.environment.turbulence import Dryden
     from ramair.errors import InputError
-    from ramair.turbulence import Dryden
 
     with pytest.raises(InputError, match=field):
         Dryden(level, w20=-1.0 if field == "w20" else None)

@@ -10,7 +10,7 @@ from importlib import import_module
 # line start without loading NumPy, SciPy and numba until a name that needs them is used.
 _SOURCES = {
     "AeroModel": "ramair.aero.model",
-    "AirState": "ramair.atmosphere",
+    "AirState": "ramair.environment.atmosphere",
     "AnalysisError": "ramair.errors",
     "AreaSweep": "ramair.steady.design",
     "Canopy": "ramair.system",
@@ -42,7 +42,7 @@ _SOURCES = {
     "glide": "ramair.steady.glide",
     "inflate": "ramair.inflation",
     "inflation_sweep": "ramair.inflation",
-    "isa": "ramair.atmosphere",
+    "isa": "ramair.environment.atmosphere",
     "load_reefing": "ramair.inflation",
     "load_system": "ramair.system",
     "maximum_lift_to_drag": "ramair.steady.design",

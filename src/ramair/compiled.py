@@ -2,7 +2,7 @@
 
 numba decides whether a cached kernel is still good from its own source file's time stamp
 and size alone. A kernel that calls a compiled helper from another module, or bakes in
-another module's constant (the dynamics read the gust kinds from `ramair.wind`), keeps
+another module's constant (the dynamics read the gust kinds from `ramair.environment.wind`), keeps
 running the old code after that other module is edited. So every module that holds
 compiled code, or constants compiled into it, is listed in SOURCES; a hash of the texts of
 the module and of the SOURCES it imports, directly or through others, is written beside
@@ -35,6 +35,7 @@ SOURCES = (
     "ramair.dynamics.stepping",
     "ramair.dynamics.two_body",
     "ramair.inflation.kernel",
+    "ramair.mission.closed_loop",
     "ramair.mission.flight",
     "ramair.mission.gnc.control",
     "ramair.mission.gnc.estimator",
@@ -47,9 +48,9 @@ SOURCES = (
     "ramair.mission.gnc.navigation",
     "ramair.mission.gnc.start",
     "ramair.mission.reduced",
-    "ramair.noise",
-    "ramair.turbulence",
-    "ramair.wind",
+    "ramair.environment.noise",
+    "ramair.environment.turbulence",
+    "ramair.environment.wind",
 )
 STAMP_SUFFIX = ".ramair-sources"
 _IMPORT = re.compile(

@@ -71,7 +71,7 @@ def test_the_model_carries_the_matrix_it_flies():
     m = DynamicsModel.from_system(system, 400.0)
     assert m.apparent_masses == "barrows"
     assert m.params[PA.AM : PA.AM + 36] == pytest.approx(m.apparent_matrix.ravel())
-    from ramair.atmosphere import density
+    from ramair.environment.atmosphere import density
 
     expected = barrows_apparent_mass(system, density(400.0)).matrix
     assert m.apparent_matrix == pytest.approx(expected, rel=1e-12)

@@ -13,9 +13,9 @@ from ramair.dynamics.inputs import ControlSchedule, Ramp
 from ramair.dynamics.integrate import GROUND, RUNNING, TUMBLING, simulate
 from ramair.dynamics.model import DynamicsModel
 from ramair.dynamics.modes import modes
+from ramair.environment.wind import Gust, WindProfile, from_meteorological
 from ramair.steady.glide import glide
 from ramair.system import load_system
-from ramair.wind import Gust, WindProfile, from_meteorological
 from tests.conftest import EXAMPLES
 
 FLARE = ControlSchedule((Ramp(3.0, 1.0, np.radians(90.0)),))

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ramair.atmosphere import StandardAtmosphere, density
 from ramair.dynamics.eom import PA
 from ramair.dynamics.model import DynamicsModel
 from ramair.dynamics.scenario import load_scenario, run_scenario
 from ramair.environment import Environment
+from ramair.environment.atmosphere import StandardAtmosphere, density
 from ramair.system import load_system
 from tests.conftest import example
 

@@ -99,8 +99,8 @@ def test_the_equilibrium_holds_for_a_minute(small):
     """Started in its own equilibrium, 60 s without input stay steady to 0.1 %: speeds,
     attitudes and the payload's angle to the canopy (in air of the start's density, so
     that the descent does not change the trim)."""
-    from ramair.atmosphere import density
     from ramair.environment import Environment
+    from ramair.environment.atmosphere import density
 
     env = Environment(atmosphere=UniformAir(float(density(400.0))), ground=-1000.0)
     two_body = TwoBodyModel.from_system(small, 400.0, environment=env)
@@ -297,9 +297,9 @@ def test_in_a_uniform_wind_the_glide_through_the_air_is_the_same(small):
     """Wind moves the whole system and nothing else: started in its equilibrium in a
     uniform 6 m/s wind, the 9-DOF keeps its air-relative glide and drifts with the air;
     its relative rates are the difference of the payload's and the canopy's."""
-    from ramair.atmosphere import density
     from ramair.environment import Environment
-    from ramair.wind import WindProfile
+    from ramair.environment.atmosphere import density
+    from ramair.environment.wind import WindProfile
 
     env = Environment(atmosphere=UniformAir(float(density(400.0))), ground=-1000.0)
     model = TwoBodyModel.from_system(small, 400.0, environment=env)

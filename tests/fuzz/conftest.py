@@ -58,10 +58,10 @@ def compiled_kernels():
     from ramair.dynamics.integrate import simulate
     from ramair.dynamics.protocol import build_model
     from ramair.environment import Environment
+    from ramair.environment.turbulence import Dryden
     from ramair.mission.flight import fly, guidance_params
     from ramair.mission.settings import GuidanceSettings
     from ramair.system import load_system
-    from ramair.turbulence import Dryden
     from tests.fuzz.contract import EXAMPLES
 
     system = load_system(EXAMPLES / "small-36m2.toml")

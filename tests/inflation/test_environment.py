@@ -7,8 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from ramair.atmosphere import density
 from ramair.environment import Environment
+from ramair.environment.atmosphere import density
 from ramair.errors import InputError
 from ramair.inflation import Deployment, inflate
 from ramair.system import load_system

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from ramair.environment import Environment
+from ramair.environment.wind import WindProfile
 from ramair.errors import InputError
 from ramair.inflation.opening import Deployment, inflate
 from ramair.mission import deployment as dep
@@ -18,7 +19,6 @@ from ramair.mission import load_mission, plan
 from ramair.mission.deployment import DeploymentInputs, deployment_phase, free_fall
 from ramair.steady.trim import trim
 from ramair.system import G0, load_system
-from ramair.wind import WindProfile
 from tests.conftest import run_cli
 from tests.mission.test_plan import STANDARD, TARGET
 
@@ -183,7 +183,7 @@ def test_the_plan_moves_the_carp_by_the_deployment_shift(tmp_path):
     assert flown.release_ned[:2] == pytest.approx(given.release_ned[:2] - phase.shift, abs=1e-6)
     assert flown.margin == pytest.approx(given.margin, abs=1e-6)
     # the drift during deployment is that of the 10 m/s wind from 250° over its duration
-    from ramair.wind import from_meteorological
+    from ramair.environment.wind import from_meteorological
 
     w = from_meteorological(10.0, 250.0)[:2]
     assert phase.drift == pytest.approx(w * phase.duration, rel=1e-3)

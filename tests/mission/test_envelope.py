@@ -10,9 +10,9 @@ import pymap3d
 import pytest
 from ambiance import Atmosphere
 
+from ramair.environment.wind import from_meteorological
 from ramair.mission import load_mission, plan
 from ramair.steady.trim import brake_sweep
-from ramair.wind import from_meteorological
 from tests.mission.test_plan import TARGET, mission_file
 
 TOP = 35000 * 0.3048 - 300.0

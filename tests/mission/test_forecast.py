@@ -15,10 +15,10 @@ import pytest
 import xarray as xr
 from scipy.integrate import quad
 
+from ramair.environment.wind import geometric_height, read_forecast
 from ramair.errors import InputError
 from ramair.mission import load_mission, plan
 from ramair.steady.trim import trim
-from ramair.wind import geometric_height, read_forecast
 from tests.conftest import run_cli
 from tests.mission.test_plan import STANDARD, TARGET, mission_file
 
@@ -89,7 +89,7 @@ def test_the_forecast_at_the_drop_zone_is_the_field_there(tmp_path):
     assert s.wind.velocity[:, 1] == pytest.approx(u, rel=1e-6)  # east
     assert s.wind.velocity[:, 0] == pytest.approx(v, rel=1e-6, abs=1e-9)  # north
     # the density of the forecast's air: p/(R·T_v) with T_v from q
-    from ramair.atmosphere import SoundingAtmosphere
+    from ramair.environment.atmosphere import SoundingAtmosphere
 
     air = SoundingAtmosphere.from_levels(s.altitude, s.pressure, s.temperature, s.dew_point)
     r = q / (1 - q)
@@ -175,7 +175,7 @@ def _hang():
 
 
 def test_a_decoder_that_crashes_or_hangs_ends_in_an_input_error(tmp_path, monkeypatch):
-    from ramair import grib
+    from ramair.environment import grib
 
     path = tmp_path / "fc.grib2"
     path.write_bytes(b"GRIB")

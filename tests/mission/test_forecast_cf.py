@@ -1,5 +1,5 @@
-"""Forecast files as the world writes them (`ramair.forecast_cf`): read by their CF units,
-refused in one line where they cannot be read or say what the air cannot be, and global
+"""Forecast files as the world writes them (`ramair.environment.forecast_cf`): read by their
+CF units, refused in one line where they cannot be read or say what the air cannot be, and global
 grids read across their seam. Each case is the analytic field of test_forecast written
 another way; the sounding at the drop zone is the field's, or the file is refused naming
 the field."""
@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from ramair.environment.wind import read_forecast
 from ramair.errors import InputError
-from ramair.wind import read_forecast
 from tests.mission.test_forecast import LATS, LEVELS, LONS, TIMES, field
 
 TARGET = (35.18, -97.44)

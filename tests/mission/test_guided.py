@@ -14,6 +14,7 @@ import pytest
 from ramair.dynamics.eom import S6
 from ramair.dynamics.protocol import build_model
 from ramair.environment import Environment
+from ramair.environment.wind import WindProfile
 from ramair.mission.flight import fly, guidance_params, law_params
 from ramair.mission.gnc.estimator import guidance_wind
 from ramair.mission.gnc.laws import law
@@ -22,7 +23,6 @@ from ramair.mission.gnc.navigation import heading_rate, navigate
 from ramair.mission.gnc.start import start_guidance
 from ramair.mission.settings import GuidanceSettings
 from ramair.system import load_system
-from ramair.wind import WindProfile
 from tests.conftest import run_cli
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -466,7 +466,7 @@ def test_turbulent_drops_are_each_their_own_seed(small):
     """Dryden turbulence inside the guided kernel: each drop's gusts come from its own seed,
     so a drop lands where it lands alone and other seeds land elsewhere;
     at zero intensity the drop is the smooth air's to the last bit."""
-    from ramair.turbulence import Dryden
+    from ramair.environment.turbulence import Dryden
 
     model, gp = small
     x0 = _start(model)

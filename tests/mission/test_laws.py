@@ -14,6 +14,7 @@ import pytest
 from ramair.dynamics.eom import S6
 from ramair.dynamics.protocol import build_model
 from ramair.environment import Environment
+from ramair.environment.wind import WindProfile
 from ramair.errors import InputError
 from ramair.mission.flight import fly, guidance_params, law_params
 from ramair.mission.gnc.laws import LAW_NAMES, law
@@ -28,7 +29,6 @@ from ramair.mission.gnc.layout import (
 )
 from ramair.mission.settings import GuidanceSettings
 from ramair.system import load_system
-from ramair.wind import WindProfile
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 H0 = 3000.0

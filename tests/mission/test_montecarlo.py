@@ -288,3 +288,37 @@ def test_each_dispersion_is_its_own_draw_of_its_own_sigma():
     # the seeds of the turbulence and the navigation are each drop's own, and differ
     assert len({s.turbulence_seed for s in draws}) == len(draws)
     assert all(s.turbulence_seed != s.navigation_seed for s in draws)
+
+
+def test_a_draw_is_the_documented_stream():
+    """Sample k of root seed s, computed here from the scheme the study's file promises
+    (numpy's SeedSequence([s, k]) spawned in two — the scalars' stream and the wind's —;
+    six standard normals, clipped at CLIP_SIGMA, scaled by each σ about its factor of 1;
+    then two seeds below 2^52): any drift in the order, the signs, the count of numbers or
+    the seeds' range would change every study's samples, and resumed studies would mix
+    two streams."""
+    from ramair.mission.dispersion import CLIP_SIGMA
+
+    d = Dispersion(release=50.0, mass=0.02, rigging=0.01, lift=0.03, drag=0.05)
+    sigmas = (d.release, d.release, d.mass, d.rigging, d.lift, d.drag)
+    for seed, k in ((0, 0), (3, 17), (2**40, 5)):
+        scalars, wind = np.random.SeedSequence([seed, k]).spawn(2)
+        g = np.random.default_rng(scalars)
+        z = np.clip(g.standard_normal(6), -CLIP_SIGMA, CLIP_SIGMA)
+        seeds = g.integers(0, 2**52, size=2)
+        s = draw(d, seed, k)
+        got = (s.release_north, s.release_east, s.mass_factor - 1.0, s.rigging_change,
+               s.lift_factor - 1.0, s.drag_factor - 1.0)  # fmt: skip
+        assert got == pytest.approx(tuple(sig * zk for sig, zk in zip(sigmas, z, strict=True)))
+        assert (s.turbulence_seed, s.navigation_seed) == (int(seeds[0]), int(seeds[1]))
+        expected_wind = np.random.default_rng(wind).standard_normal(3)
+        assert np.array_equal(s.wind_generator.standard_normal(3), expected_wind)
+
+
+@pytest.mark.parametrize("seed, index", [(-1, 0), (0, -1), (1.5, 0), (0, 2.5)])
+def test_a_draw_of_a_negative_or_fractional_seed_or_index_is_refused(seed, index):
+    """Seeds and indices are whole numbers ≥ 0; 0 is one (the first sample, the default
+    seed)."""
+    with pytest.raises(InputError, match="seed" if seed != 0 else "index"):
+        draw(Dispersion(), seed, index)
+    assert draw(Dispersion(), 0, 0).index == 0

@@ -15,6 +15,7 @@ import pytest
 
 from ramair.dynamics.protocol import build_model
 from ramair.environment import Environment
+from ramair.environment.wind import WindProfile
 from ramair.mission.flight import guidance_params
 from ramair.mission.gnc.estimator import (
     EST_SETTLE,
@@ -28,7 +29,6 @@ from ramair.mission.gnc.layout import FLARE, GP, GS, GUIDANCE_STATE, HOMING
 from ramair.mission.gnc.navigation import navigate_by
 from ramair.mission.settings import GuidanceSettings
 from ramair.system import load_system
-from ramair.wind import WindProfile
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 H = 3000.0  # m: where the fixes are taken

@@ -14,12 +14,12 @@ from ambiance import Atmosphere
 from scipy.integrate import quad
 
 from ramair.environment import GeodeticPoint
+from ramair.environment.wind import KNOT, from_meteorological, to_meteorological
 from ramair.frames import geodetic_to_ned, ned_to_geodetic
 from ramair.mission import load_mission, plan
 from ramair.mission.export import geojson
 from ramair.steady.trim import trim
 from ramair.system import load_system
-from ramair.wind import KNOT, from_meteorological, to_meteorological
 from tests.conftest import EXAMPLES, example, run_cli
 
 STANDARD = example("standard-300m2")
@@ -298,7 +298,7 @@ def test_plan_writes_its_files_and_the_plot(tmp_path):
 
 
 def test_the_log_law_and_power_law_meet_their_reference_speeds():
-    from ramair.wind import LogLaw, PowerLaw
+    from ramair.environment.wind import LogLaw, PowerLaw
 
     log = LogLaw(8.0, 10.0, 0.03, 270.0, ground=300.0)
     assert np.hypot(*log.at(310.0)[:2]) == pytest.approx(8.0, rel=1e-12)
@@ -311,7 +311,7 @@ def test_the_log_law_and_power_law_meet_their_reference_speeds():
 def test_a_hot_isa_day_is_in_hydrostatic_balance():
     from scipy.integrate import solve_ivp
 
-    from ramair.atmosphere import StandardAtmosphere
+    from ramair.environment.atmosphere import StandardAtmosphere
 
     dT, R = 20.0, 287.05287
 
@@ -353,7 +353,7 @@ def test_profile_and_sounding_details(tmp_path):
                 pass
         out.append(ln)
     (tmp_path / "sped.txt").write_text("\n".join(out) + "\n")
-    from ramair.wind import read_wyoming
+    from ramair.environment.wind import read_wyoming
 
     a, b = read_wyoming(SOUNDING), read_wyoming(tmp_path / "sped.txt")
     assert b.wind.velocity == pytest.approx(a.wind.velocity, abs=0.01)

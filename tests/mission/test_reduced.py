@@ -18,6 +18,7 @@ from scipy.integrate import quad
 from ramair.dynamics.eom import S6
 from ramair.dynamics.inputs import ControlSchedule, Ramp
 from ramair.dynamics.integrate import simulate
+from ramair.environment.turbulence import Dryden
 from ramair.errors import InputError
 from ramair.mission import load_mission
 from ramair.mission import montecarlo as mc
@@ -32,7 +33,6 @@ from ramair.mission.reduced import (
     start_of,
 )
 from ramair.steady.trim import trim
-from ramair.turbulence import Dryden
 
 MISSION = (
     Path(__file__).resolve().parents[2] / "examples" / "missions" / "small-guided-light-wind.toml"

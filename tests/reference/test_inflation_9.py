@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from ramair.atmosphere import density
+from ramair.environment.atmosphere import density
 from ramair.inflation import (
     Deployment,
     Reefing,

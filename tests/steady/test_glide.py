@@ -7,7 +7,7 @@ import pytest
 from ambiance import Atmosphere
 
 from ramair.aero.parachute import ParachuteAero
-from ramair.atmosphere import density, isa
+from ramair.environment.atmosphere import density, isa
 from ramair.errors import InputError
 from ramair.steady.glide import glide, steady_glide, wing_loading_chart
 

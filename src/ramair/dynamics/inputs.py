@@ -1,4 +1,4 @@
-"""Control schedules as arrays the integrator reads (gusts and winds: `ramair.wind`).
+"""Control schedules as arrays the integrator reads (gusts and winds: `ramair.environment.wind`).
 
 A control schedule is a piecewise-linear history of the left and right trailing-edge
 deflections; "full brakes over 1 s from t = 3 s" is the ramp (3, 0) → (4, 90°).

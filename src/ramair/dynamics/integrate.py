@@ -28,8 +28,8 @@ from ramair.dynamics.eom import S6
 from ramair.dynamics.inputs import ControlSchedule
 from ramair.dynamics.protocol import Dynamics
 from ramair.dynamics.stepping import GROUND, NOT_FINITE, RUNNING, TUMBLING, run_batch
+from ramair.environment.wind import Gust, WindProfile, gust_table
 from ramair.errors import InputError
-from ramair.wind import Gust, WindProfile, gust_table
 
 #: Batches smaller than this run the parallel kernel on one thread: waking the pool costs
 #: more than it saves (a controller calls the kernel every control period).

@@ -39,10 +39,10 @@ import numpy as np
 
 from ramair.dynamics.history import COLUMNS, TWO_BODY_COLUMNS
 from ramair.dynamics.inputs import ControlSchedule, Ramp
+from ramair.environment.wind import Gust, WindProfile, from_meteorological
 from ramair.errors import InputError, check_keys
 from ramair.files import load_toml
 from ramair.system import System, load_system
-from ramair.wind import Gust, WindProfile, from_meteorological
 
 TOP_KEYS = {
     "name",

@@ -15,7 +15,7 @@ from numba import njit, prange
 from ramair.compiled import keep_cache_current
 from ramair.dynamics.eom import FAST, PA, S6, derivative
 from ramair.dynamics.two_body import S9, WORK, payload_altitude, two_body_derivative
-from ramair.wind import GUST_ONE_MINUS_COSINE
+from ramair.environment.wind import GUST_ONE_MINUS_COSINE
 
 #: The models the kernel flies.
 RIGID, TWO_BODY = 0, 1

@@ -15,8 +15,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from ramair.atmosphere import MAX_ALTITUDE, density
 from ramair.environment import Environment
+from ramair.environment.atmosphere import MAX_ALTITUDE, density
 from ramair.errors import AnalysisError, InputError
 from ramair.inflation import kernel as K
 from ramair.inflation.reefing import Reefing

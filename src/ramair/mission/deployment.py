@@ -32,10 +32,10 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ramair.environment import Environment
+from ramair.environment.wind import KNOT
 from ramair.errors import AnalysisError, InputError
 from ramair.quantities import Quantity
 from ramair.system import G0, System
-from ramair.wind import KNOT
 
 #: The air-relative speed and path angle of a settled glide are within these of the trim.
 SETTLED_SPEED = 0.02  # fraction of the trimmed speed at that height
@@ -349,8 +349,8 @@ def settling(
     from ramair.dynamics.integrate import simulate
     from ramair.dynamics.model import DynamicsModel
     from ramair.dynamics.stepping import RUNNING
+    from ramair.environment.wind import tabulated
     from ramair.frames import body_to_ned
-    from ramair.wind import tabulated
 
     model = DynamicsModel.from_system(system, altitude, environment=env)
     _, trim = trimmed_state(model, 0.0, altitude, heading)

@@ -27,8 +27,10 @@ from ramair.dynamics.stepping import (
     wind_at,
 )
 from ramair.dynamics.two_body import WORK
+from ramair.environment.turbulence import STATE_SIZE as TURBULENCE_SIZE
+from ramair.environment.turbulence import advance_turbulence, start_turbulence
 from ramair.errors import AnalysisError, InputError
-from ramair.mission.gnc.estimator import guidance_wind
+from ramair.mission.closed_loop import control_period
 from ramair.mission.gnc.laws import GuidanceLaw, LawContext, law
 from ramair.mission.gnc.layout import (
     AIR_POINTS,
@@ -44,12 +46,10 @@ from ramair.mission.gnc.layout import (
     NAV_TRUE,
     PHASE_NAMES,
 )
-from ramair.mission.gnc.navigation import ground_velocity, heading_rate, navigate
+from ramair.mission.gnc.navigation import ground_velocity, heading_rate
 from ramair.mission.gnc.start import start_guidance
 from ramair.mission.settings import GuidanceSettings
 from ramair.quantities import Quantity, quantity
-from ramair.turbulence import STATE_SIZE as TURBULENCE_SIZE
-from ramair.turbulence import advance_turbulence, start_turbulence
 
 
 @njit(cache=True, inline="always")
@@ -102,20 +102,15 @@ def _fly_one(
         t = s * dt
         if s % period == 0:
             wind_at(t, -x[S6.Z], gj, wh, wvj, wv, wg, wr)
-            # §8.3's spiral boundary: the airspeed (horizontal) times the turn rate
-            vn, ve, _ = ground_velocity(x)
-            if abs(heading_rate(x)) * np.hypot(vn - wv[0], ve - wv[1]) > gpj[GP.SPIRAL_ACCEL]:
-                beyond += period * dt
-                spiral[j, 0] += period * dt
-                spiral[j, 1] = max(spiral[j, 1], beyond)
-            else:
-                beyond = 0.0
-        if guided and s % period == 0:
-            navigate(x, t, gpj, gsj, nav)
-            wn, we = guidance_wind(nav[2], wv[0], wv[1], gpj, gsj)
-            law(nav, period * dt, wn, we, lpj, gpj, gsj)
-            cv[0, 0], cv[0, 1] = gsj[GS.BRAKE_L], gsj[GS.BRAKE_R]
-            ct[0] = t
+            vn, ve, vd = ground_velocity(x)
+            beyond = control_period(
+                law, guided, j, t, period * dt, x[S6.X], x[S6.Y], -x[S6.Z], vn, ve, vd,
+                x[S6.PSI], heading_rate(x), np.hypot(vn - wv[0], ve - wv[1]), wv[0], wv[1],
+                gpj, lpj, gsj, nav, spiral, beyond,
+            )  # fmt: skip
+            if guided:
+                cv[0, 0], cv[0, 1] = gsj[GS.BRAKE_L], gsj[GS.BRAKE_R]
+                ct[0] = t
         if s == 0:
             rec_brakes[j, 0, 0], rec_brakes[j, 0, 1] = cv[0, 0], cv[0, 1]
             rec_phase[j, 0] = gsj[GS.PHASE]
@@ -211,7 +206,7 @@ def turn_gain(system, altitude: float, deflection: float = math.radians(15.0)) -
 def glide_air(model, altitude: float) -> float:
     """√(ρ_ISA/ρ) at `altitude` (m MSL) in the model's environment: the factor from the
     speeds of §6's trim (ISA) to the speeds in the drop's own air."""
-    from ramair.atmosphere import density
+    from ramair.environment.atmosphere import density
 
     env = getattr(model, "environment", None)
     if env is None:
@@ -226,8 +221,8 @@ def guidance_params(model, settings: GuidanceSettings, ground: float, forecast=N
     the navigation's and the wind estimator's settings. forecast: the wind the drop is
     planned with (anything with `at(altitude)`), tabulated for the wind estimator. The
     law's own parameters are `law_params`'."""
-    from ramair.atmosphere import density
     from ramair.dynamics.turn import flown_turn
+    from ramair.environment.atmosphere import density
     from ramair.steady.trim import trim
 
     system = model.system
@@ -433,7 +428,7 @@ def _per_drop(values, n: int, field_name: str) -> list:
 def _turbulence_inputs(turbulence, scale, seed, n: int, gps, x, ground: float):
     """The kernel's turbulence arguments: the table (altitudes, columns), each drop's
     intensity factor and seed."""
-    from ramair.turbulence import TURBULENCE_COLUMNS, Dryden
+    from ramair.environment.turbulence import TURBULENCE_COLUMNS, Dryden
 
     scales = np.asarray(_per_drop(scale, n, "turbulence_scale"), dtype=float)
     if np.any(~np.isfinite(scales)) or np.any(scales < 0.0):
@@ -533,7 +528,7 @@ def fly(
     GuidanceLaw); lp: its parameters, one vector or one per drop (default: the law's own
     from the default `[guidance]`, `law_params`)."""
     from ramair.dynamics.integrate import _gusts
-    from ramair.wind import WindProfile
+    from ramair.environment.wind import WindProfile
 
     x = np.array(initial, dtype=float, ndmin=2)
     n = x.shape[0]
@@ -708,8 +703,8 @@ def released(mission, dt: float = 0.02) -> Release:
     canopy trimmed where and when the deployment leaves it (its height loss and travel),
     heading for the target, in the mission's wind and air."""
     from ramair.dynamics.protocol import build_model
+    from ramair.environment.wind import tabulated
     from ramair.mission.release import plan as make_plan
-    from ramair.wind import tabulated
 
     planned = make_plan(mission)
     env = mission.environment

@@ -31,10 +31,10 @@ tune `ramair fly` (`ramair.mission.settings`).
 
 Wind tables by source: constant — `speed_m_s` (or `speed_kt`), `direction_from_deg`;
 power-law — those at `reference_height_m` above ground, and `exponent`; log-law — those at
-`reference_height_m`, and `roughness_m`; profile — `file`, a CSV (`ramair.wind`);
+`reference_height_m`, and `roughness_m`; profile — `file`, a CSV (`ramair.environment.wind`);
 sounding — `file`, Wyoming TEXT:LIST; forecast — `file` on pressure levels (netCDF, or GRIB
-if ecCodes is installed) and `time` (read at the target, `ramair.wind.read_forecast`). Feet
-and knots are converted once, here.
+if ecCodes is installed) and `time` (read at the target,
+`ramair.environment.wind.read_forecast`). Feet and knots are converted once, here.
 """
 
 from __future__ import annotations
@@ -47,15 +47,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ramair.atmosphere import SoundingAtmosphere, StandardAtmosphere
 from ramair.environment import Environment, GeodeticPoint
-from ramair.errors import InputError, check_keys
-from ramair.files import load_toml, read_text
-from ramair.mission.deployment import DeploymentInputs
-from ramair.mission.dispersion import Dispersion
-from ramair.mission.settings import GuidanceSettings
-from ramair.system import System, load_system
-from ramair.wind import (
+from ramair.environment.atmosphere import SoundingAtmosphere, StandardAtmosphere
+from ramair.environment.wind import (
     FOOT,
     KNOT,
     MAX_WIND,
@@ -67,6 +61,12 @@ from ramair.wind import (
     read_profile_csv,
     read_wyoming,
 )
+from ramair.errors import InputError, check_keys
+from ramair.files import load_toml, read_text
+from ramair.mission.deployment import DeploymentInputs
+from ramair.mission.dispersion import Dispersion
+from ramair.mission.settings import GuidanceSettings
+from ramair.system import System, load_system
 
 TOP_KEYS = {
     "name",

@@ -20,6 +20,8 @@ from typing import ClassVar
 import numpy as np
 
 from ramair.errors import InputError
+from ramair.mission.plants import PLANT_NAMES
+from ramair.mission.plants import plant as get_plant
 from ramair.quantities import Quantity, quantity
 
 #: Drops flown in one compiled call (each call's rows reach the file together).
@@ -51,22 +53,23 @@ OUTCOME_COLUMNS = (
 #: resumable), and 200 MB of rows; 10,000,000 were once allowed, some 8 hours and 3.7 GB.
 MAX_DROPS = 100_000
 
-#: The plants a study flies: the rigid 6-DOF, the two-body 9-DOF, the kinematic glider.
-PLANTS = ("6dof", "9dof", "reduced")
+#: The plants a study flies: the rigid 6-DOF, the two-body 9-DOF, the kinematic glider
+#: (`ramair.mission.plants`).
+PLANTS = PLANT_NAMES
 
 
 @dataclass(frozen=True, eq=False)
 class Study:
     """What every sample of a mission's study shares: the mission, its release (`Release`),
-    the dispersions, the root seed, the plant the drops are flown in (PLANTS) and, for the
-    reduced one, what it knows of the system (`ReducedPlant`)."""
+    the dispersions, the root seed, the plant the drops are flown in (PLANTS) and what that
+    plant built once for the study (`GuidedPlant.prepare`: the reduced one's tables)."""
 
     mission: object
     release: object = field(repr=False)
     dispersion: object
     seed: int
     plant: str = "6dof"
-    reduced: object = field(default=None, repr=False)
+    prepared: object = field(default=None, repr=False)
 
     @classmethod
     def of(cls, mission, seed: int = 0, plant: str | None = None) -> Study:
@@ -75,19 +78,14 @@ class Study:
         from dataclasses import replace
 
         from ramair.mission.flight import released
-        from ramair.mission.reduced import ReducedPlant
 
         if isinstance(seed, bool) or int(seed) != seed or not 0 <= seed < 2**63:
             raise InputError("--seed", seed, "must be a whole number from 0 to 2^63 − 1")
-        plant = mission.model if plant is None else plant
-        if plant not in PLANTS:
-            raise InputError("--plant", plant, f"must be one of {', '.join(PLANTS)}")
-        dynamics = "6dof" if plant == "reduced" else plant
-        release = released(replace(mission, model=dynamics))
-        reduced = None
-        if plant == "reduced":
-            reduced = ReducedPlant.of(release.model, release.gp, release.top)
-        return cls(mission, release, mission.dispersion, int(seed), plant, reduced)
+        name = mission.model if plant is None else plant
+        chosen = get_plant(name, "--plant")
+        release = released(replace(mission, model=chosen.dynamics))
+        prepared = chosen.prepare(release)
+        return cls(mission, release, mission.dispersion, int(seed), name, prepared)
 
     @property
     def columns(self) -> tuple[str, ...]:
@@ -109,11 +107,9 @@ class Study:
 
     def fly(self, indices) -> list[dict]:
         """Rows of samples `indices`, flown in one compiled batch."""
-        from ramair.dynamics.eom import S6
-        from ramair.forecast_error import ForecastError
+        from ramair.environment.forecast_error import ForecastError
+        from ramair.environment.turbulence import Dryden
         from ramair.mission.dispersion import draw
-        from ramair.mission.flight import fly
-        from ramair.turbulence import Dryden
 
         r, d = self.release, self.dispersion
         draws = [draw(d, self.seed, k) for k in indices]
@@ -126,8 +122,7 @@ class Study:
         )
         release_n = np.array([s.release_north for s in draws])
         release_e = np.array([s.release_east for s in draws])
-        gps = np.repeat(r.gp[None], len(draws), axis=0)
-        noise = {
+        flown = {
             "wind": winds,
             "duration": r.duration,
             "period": self.mission.guidance.control_period,
@@ -137,31 +132,8 @@ class Study:
             "guidance_law": self.mission.guidance.law,
             "lp": r.lp,
         }
-        if self.plant == "reduced":
-            from ramair.mission.reduced import fly_reduced, start_of
-
-            x0 = np.repeat(start_of(r.state)[None], len(draws), axis=0)
-            x0[:, 0] += release_n
-            x0[:, 1] += release_e
-            rp = self.reduced.params(
-                mass=[s.mass_factor - 1.0 for s in draws],
-                rigging=[s.rigging_change for s in draws],
-                lift=[s.lift_factor - 1.0 for s in draws],
-                drag=[s.drag_factor - 1.0 for s in draws],
-            )
-            flight = fly_reduced(self.reduced, x0, gps, rp, **noise)
-        else:
-            base = r.model
-            m0, mu0 = base.system.payload.mass, base.system.rigging.angle
-            models = [
-                base.varied(payload_mass=m0 * s.mass_factor, rigging=mu0 + s.rigging_change)
-                .with_aero_factors(s.lift_factor, s.drag_factor)
-                for s in draws
-            ]  # fmt: skip
-            x0 = np.repeat(r.state[None], len(draws), axis=0)
-            x0[:, S6.X] += release_n
-            x0[:, S6.Y] += release_e
-            flight = fly(models, x0, gps, dt=r.dt, touchdown_only=True, **noise)
+        chosen = get_plant(self.plant)
+        flight = chosen.fly(r, self.prepared, draws, release_n, release_e, flown)
         rows = []
         for k, s in enumerate(draws):
             row = s.row()

@@ -46,8 +46,10 @@ from numba import njit, prange
 from ramair.compiled import keep_cache_current
 from ramair.dynamics.layout import Layout, Slot
 from ramair.dynamics.stepping import GROUND, wind_at
+from ramair.environment.turbulence import STATE_SIZE as TURBULENCE_SIZE
+from ramair.environment.turbulence import advance_turbulence, start_turbulence
 from ramair.errors import InputError
-from ramair.mission.gnc.estimator import guidance_wind
+from ramair.mission.closed_loop import control_period
 from ramair.mission.gnc.layout import (
     FLARE,
     G0,
@@ -58,10 +60,7 @@ from ramair.mission.gnc.layout import (
     GUIDANCE_STATE,
     NAV_SIZE,
 )
-from ramair.mission.gnc.navigation import navigate_by
 from ramair.mission.gnc.start import start_guidance_at
-from ramair.turbulence import STATE_SIZE as TURBULENCE_SIZE
-from ramair.turbulence import advance_turbulence, start_turbulence
 
 REDUCED_PARAMS = Layout(
     "reduced params",
@@ -182,18 +181,11 @@ def _fly_reduced_one(
         vn = u * c + wv[0] + g[0] * c - g[1] * sn
         ve = u * sn + wv[1] + g[0] * sn + g[1] * c
         vd = w + wv[2] + g[2] - climb
-        if s % substeps == 0:
-            # §8.3's spiral boundary on the turn in the air: the airspeed times the turn rate
-            if abs(r) * u > gpj[GP.SPIRAL_ACCEL]:
-                beyond += substeps * dt
-                spiral[j, 0] += substeps * dt
-                spiral[j, 1] = max(spiral[j, 1], beyond)
-            else:
-                beyond = 0.0
-            if guided:
-                navigate_by(x[N_], x[E_], x[H_], vn, ve, vd, x[PSI_], r, t, gpj, gsj, nav)
-                wn, we = guidance_wind(nav[2], wv[0], wv[1], gpj, gsj)
-                law(nav, substeps * dt, wn, we, lpj, gpj, gsj)
+        if s % substeps == 0:  # §8.3's boundary on the turn in the air: u the airspeed
+            beyond = control_period(
+                law, guided, j, t, substeps * dt, x[N_], x[E_], x[H_], vn, ve, vd, x[PSI_], r,
+                u, wv[0], wv[1], gpj, lpj, gsj, nav, spiral, beyond,
+            )  # fmt: skip
         h0 = x[H_]
         x[N_] += vn * dt
         x[E_] += ve * dt
@@ -539,8 +531,8 @@ def fly_reduced(
     `flight.fly`'s."""
     from ramair.dynamics.eom import RIGID_STATE, S6
     from ramair.dynamics.integrate import _gusts
+    from ramair.environment.wind import WindProfile
     from ramair.mission.flight import _law_inputs, _per_drop, _turbulence_inputs, _winds
-    from ramair.wind import WindProfile
 
     x = np.array(start, dtype=float, ndmin=2)
     n = x.shape[0]

@@ -143,7 +143,7 @@ class Plan:
         t = self.table
         top = self.top
         drift = t.drift_below(top)
-        from ramair.wind import to_meteorological
+        from ramair.environment.wind import to_meteorological
 
         speed, direction = to_meteorological(t.wind)
         return [

@@ -440,8 +440,8 @@ def plan_figure(plan, title: str = ""):
     """A planned drop: the map view (footprint and rings, release point, CARP, target, drift
     path; metres north and east of the target) beside the wind profile and the canopy's
     horizontal airspeed against altitude."""
+    from ramair.environment.wind import to_meteorological
     from ramair.mission.export import drift_path, rings
-    from ramair.wind import to_meteorological
 
     fig, (ax_m, ax_w) = plt.subplots(
         1, 2, figsize=(13, 6.6), gridspec_kw={"width_ratios": [1.3, 1]}

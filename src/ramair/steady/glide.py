@@ -19,7 +19,7 @@ import numpy as np
 
 from ramair.aero.model import AeroModel, alpha_for_lift
 from ramair.aero.table import system_aero
-from ramair.atmosphere import density
+from ramair.environment.atmosphere import density
 from ramair.errors import InputError
 from ramair.quantities import Quantity, quantity
 from ramair.system import G0, System

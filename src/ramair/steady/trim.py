@@ -21,7 +21,7 @@ from scipy.optimize import brentq
 
 from ramair.aero.model import AeroModel, alpha_for_lift
 from ramair.aero.table import system_aero, with_rigging
-from ramair.atmosphere import density
+from ramair.environment.atmosphere import density
 from ramair.errors import AnalysisError, InputError, NoSolutionError
 from ramair.quantities import Quantity, quantity
 from ramair.steady.glide import ALPHA_SEARCH, glide_angle, glide_speed

@@ -10,9 +10,9 @@ from numba import njit
 
 from ramair.compiled import keep_cache_current
 from ramair.dynamics.eom import S6, _rotation
+from ramair.environment.noise import normal_pair
 from ramair.mission.gnc.estimator import estimate_wind
 from ramair.mission.gnc.layout import GP, GS, NAV_TRUE
-from ramair.noise import normal_pair
 
 
 @njit(cache=True)

@@ -15,10 +15,10 @@ import numpy as np
 
 from ramair.aero.parachute import ParachuteAero
 from ramair.aero.section import named_section
-from ramair.atmosphere import density
 from ramair.dynamics.history import key_figures
 from ramair.dynamics.modes import modes
 from ramair.dynamics.protocol import build_model
+from ramair.environment.atmosphere import density
 from ramair.inflation import Deployment, inflate
 from ramair.steady.design import drag_breakdown, maximum_lift_to_drag, sweep_aspect_length
 from ramair.steady.glide import glide, wing_loading_chart

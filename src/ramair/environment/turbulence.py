@@ -24,7 +24,7 @@ from numba import njit
 
 from ramair.compiled import keep_cache_current
 from ramair.dynamics.layout import Layout, Slot
-from ramair.noise import TURBULENCE_STREAM, normal, normal_pair, stream_seed
+from ramair.environment.noise import TURBULENCE_STREAM, normal, normal_pair, stream_seed
 
 SQRT3 = np.sqrt(3.0)
 

@@ -422,11 +422,11 @@ def read_forecast(path, lat: float, lon: float, time=None, field: str = "wind.fi
     g0); interpolated bilinearly to (lat, lon) and linearly in `time` (numpy datetime64 or
     ISO text; default the file's only time). Longitudes may run −180…180 or 0…360.
 
-    GRIB files are read message by message with ecCodes (`ramair.grib.read_cell`): only
+    GRIB files are read message by message with ecCodes (`ramair.environment.grib.read_cell`): only
     the isobaric u, v, t, gh or z, q or r messages, and of each only the four grid points
     around the drop zone — what a planner needs from a forecast of a continent."""
     if str(path).lower().endswith(GRIB_SUFFIXES) and os.path.isfile(path):
-        from ramair.grib import check_grib, decode_isolated, eccodes_or_error
+        from ramair.environment.grib import check_grib, decode_isolated, eccodes_or_error
 
         eccodes_or_error(path, field)
         check_grib(path, field)
@@ -440,7 +440,7 @@ def _read_forecast(path, lat: float, lon: float, time, field: str) -> Sounding:
 
 
 def _read_grib(path, lat: float, lon: float, time, field: str) -> Sounding:
-    from ramair.grib import read_cell
+    from ramair.environment.grib import read_cell
 
     return _sounding_from(read_cell(path, lat, lon, field), str(path), lat, lon, time, field)
 
@@ -464,7 +464,7 @@ def _sounding_from(ds, shown: str, lat: float, lon: float, time, field: str) -> 
         )
     if "gh" not in ds and "z" not in ds:
         raise InputError(field, shown, "has no height: give gh (m) or z (m²/s²)")
-    from ramair import forecast_cf
+    from ramair.environment import forecast_cf
 
     # by the file's own CF metadata: its units, a grid that can be read, its seam
     forecast_cf.check_grid(ds, coords, shown, field)

@@ -11,9 +11,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ramair.atmosphere import StandardAtmosphere
+from ramair.environment.atmosphere import StandardAtmosphere
+from ramair.environment.wind import WindProfile
 from ramair.errors import InputError
-from ramair.wind import WindProfile
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ the atmosphere can be — so that a missing value nobody declared (GFS's 9.999e2
 Pa, geopotential height stored as `z`, winds in knots or temperatures in °C end in the
 right numbers or one line naming the file and the field, never in a plan.
 
-Kept apart from `ramair.wind` (whose text every compiled kernel's cache is keyed by) so
+Kept apart from `ramair.environment.wind` (whose text every compiled kernel's cache is keyed by) so
 that the readers can change without recompiling the flight.
 """
 

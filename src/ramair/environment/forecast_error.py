@@ -17,8 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ramair.environment.wind import WindProfile
 from ramair.errors import InputError
-from ramair.wind import WindProfile
 
 #: The vertical spacing (m) errors are generated on unless a grid is given: a tenth of a
 #: typical correlation length and finer than any sounding's levels.
