@@ -136,11 +136,13 @@ def main() -> None:
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as folder:
         trees = []
-        for w in range(args.workers):
-            tree = Path(folder) / f"src{w}"
-            shutil.copytree(
-                ROOT / "src", tree, ignore=shutil.ignore_patterns("*.nb?", "__pycache__")
-            )
+        skip = shutil.ignore_patterns("*.nb?", "__pycache__")
+        for w in range(args.workers):  # a copy of the project each: its tests, its sources
+            tree = Path(folder) / f"tree{w}"
+            for part in ("src", "tests"):
+                shutil.copytree(ROOT / part, tree / part, ignore=skip)
+            (tree / "examples").symlink_to(ROOT / "examples")
+            shutil.copy(ROOT / "pyproject.toml", tree / "pyproject.toml")
             trees.append((tree, Path(folder) / f"cache{w}"))
         for module in args.modules:
             tests = TARGETS[module]

@@ -31,7 +31,7 @@ from pathlib import Path
 SOURCES = (
     "ramair.aero.section",
     "ramair.dynamics.eom",
-    "ramair.dynamics.layout",
+    "ramair.layout",
     "ramair.dynamics.stepping",
     "ramair.dynamics.two_body",
     "ramair.inflation.kernel",
@@ -122,7 +122,7 @@ def keep_cache_current(namespace: dict) -> None:
 
 #: What a first run compiles, and about how long it takes on the README's machine (s):
 #: `ramair warm-up` after installing does it ahead (benchmarks/bench_startup.py).
-COMPILE_SECONDS = 60
+COMPILE_SECONDS = 80
 
 
 @contextmanager

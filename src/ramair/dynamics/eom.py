@@ -18,7 +18,7 @@ F holds the aerodynamic forces at C, L and P
 the payload (at P) and the canopy fabric (at C); the air enclosed in the cells has mass but
 no weight (it is buoyed).
 
-The state and parameter vectors are declared below as Layouts (`ramair.dynamics.layout`):
+The state and parameter vectors are declared below as Layouts (`ramair.layout`):
 CANOPY_STATE (the 6-DOF's whole state, and the first twelve of the 9-DOF's), AERO_PARAMS
 (what every model's parameter vector begins with) and RIGID_PARAMS.
 """
@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit
 
 from ramair.compiled import keep_cache_current
-from ramair.dynamics.layout import Layout, Slot
+from ramair.layout import Layout, Slot
 
 #: Floating-point liberties of the compiled kernels: fused multiply-adds, reciprocals for
 #: repeated divisors, no signed zeros. Not "nnan"/"ninf": a diverging run must still be

@@ -24,7 +24,6 @@ from ramair.dynamics.eom import (
     AeroTables,
     derivative,
 )
-from ramair.dynamics.layout import Layout
 from ramair.dynamics.stepping import RIGID, TWO_BODY
 from ramair.dynamics.two_body import (
     P9,
@@ -36,6 +35,7 @@ from ramair.dynamics.two_body import (
 )
 from ramair.environment import Environment
 from ramair.errors import AnalysisError, InputError
+from ramair.layout import Layout
 from ramair.system import G0, System
 
 #: Tabulation of the AeroModel: α from −30° to 90° by 0.05°, brakes by 0.25°.

@@ -1,7 +1,7 @@
 """One interface for the dynamics models: what the integrator, the linear modes, the
 scenarios and the command line ask of a model, and the factory that builds one by name.
 
-A model declares its state and parameter vectors as Layouts (`ramair.dynamics.layout`);
+A model declares its state and parameter vectors as Layouts (`ramair.layout`);
 the compiled kernels index by those declarations, the output columns and the docs read
 them. Every model's state begins with the canopy's twelve (CANOPY_STATE), so what reads
 only the canopy (the heading, the altitude, the stop rules) reads any model.
@@ -14,9 +14,9 @@ from typing import ClassVar, Protocol
 import numpy as np
 
 from ramair.aero.model import AeroModel
-from ramair.dynamics.layout import Layout
 from ramair.environment import Environment
 from ramair.errors import InputError
+from ramair.layout import Layout
 from ramair.steady.trim import TrimResult
 from ramair.system import System
 

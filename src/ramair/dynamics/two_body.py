@@ -39,7 +39,7 @@ from ramair.dynamics.eom import (
     _part_force,
     _rotation,
 )
-from ramair.dynamics.layout import Layout, Slot
+from ramair.layout import Layout, Slot
 
 TWO_BODY_STATE = Layout(
     "two-body state",

@@ -23,8 +23,8 @@ import numpy as np
 from numba import njit
 
 from ramair.compiled import keep_cache_current
-from ramair.dynamics.layout import Layout, Slot
 from ramair.environment.noise import TURBULENCE_STREAM, normal, normal_pair, stream_seed
+from ramair.layout import Layout, Slot
 
 SQRT3 = np.sqrt(3.0)
 

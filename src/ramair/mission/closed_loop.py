@@ -9,12 +9,28 @@ dynamics between control periods and lands its drops; this is the part they shar
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 from numba import njit
 
 from ramair.compiled import keep_cache_current
 from ramair.mission.gnc.estimator import guidance_wind
 from ramair.mission.gnc.layout import GP
 from ramair.mission.gnc.navigation import navigate_by
+
+# The records the flight kernels take, so that no two arrays of one type can be swapped by
+# position: each field names what it holds (N drops a batch).
+#: The steps: dt (s), nsteps in all, the steps of a control period, the steps between records.
+Steps = namedtuple("Steps", "dt nsteps period every")
+#: Each drop's air: gusts (N × G × 7), its wind profile's altitudes (N × K, m MSL) and
+#: velocities (N × K × 3, m/s NED).
+Winds = namedtuple("Winds", "gusts altitude velocity")
+#: Each drop's guidance: the shared parameters (N × GUIDANCE_PARAMS), the law's own
+#: (N × its Layout) and the guidance state (N × GUIDANCE_STATE, written).
+Guidance = namedtuple("Guidance", "params law_params state")
+#: The Dryden table (altitudes, m MSL; TURBULENCE_COLUMNS by altitude) and each drop's
+#: intensity factor (0: none) and noise seed.
+Turbulence = namedtuple("Turbulence", "altitude table scale seed")
 
 
 @njit(cache=True)

@@ -10,6 +10,7 @@ the last step.
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 from dataclasses import dataclass, field
 from typing import ClassVar
 
@@ -30,7 +31,7 @@ from ramair.dynamics.two_body import WORK
 from ramair.environment.turbulence import STATE_SIZE as TURBULENCE_SIZE
 from ramair.environment.turbulence import advance_turbulence, start_turbulence
 from ramair.errors import AnalysisError, InputError
-from ramair.mission.closed_loop import control_period
+from ramair.mission.closed_loop import Guidance, Steps, Turbulence, Winds, control_period
 from ramair.mission.gnc.laws import GuidanceLaw, LawContext, law
 from ramair.mission.gnc.layout import (
     AIR_POINTS,
@@ -67,14 +68,30 @@ def _turbulence(x, kd, air, dt, tz, turb_h, turb_p, scale, g):  # pragma: no cov
     air[11] = g[2]
 
 
+#: The dynamics a batch flies: the model's kernel switch (`stepping.RIGID`, `TWO_BODY`) and
+#: each drop's parameters (N × its Layout); its AeroTables go beside it (a record inside a
+#: record does not pass into numba's parallel loop).
+Dynamics = namedtuple("Dynamics", "kind params")
+#: What a batch writes: the records (N × slots × state, × 2 brakes, phases), each drop's
+#: stop status, its stop time (s), its state at touchdown and its time past the spiral
+#: boundary (N × 2: in all, the longest spell).
+Records = namedtuple("Records", "states brakes phases status stopped_at landing spiral")
+
+
 @njit(cache=True, error_model="numpy", fastmath=FAST)
 def _fly_one(
-    law, kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, lp,
-    gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status, stopped_at,
-    landing, spiral,
-):  # fmt: skip  # pragma: no cover - compiled
+    law, j, states, steps, dynamics, tab, winds, guidance, turbulence, out
+):  # pragma: no cover - compiled
     """Drop j of a batch (run_guided's body), flown by the guidance law `law`
     (LAW_SIGNATURE)."""
+    dt, nsteps, period, every = steps.dt, steps.nsteps, steps.period, steps.every
+    kind, prm = dynamics.kind, dynamics.params
+    gusts, wind_h, wind_v = winds.gusts, winds.altitude, winds.velocity
+    gp, lp, gstate = guidance.params, guidance.law_params, guidance.state
+    turb_h, turb_p = turbulence.altitude, turbulence.table
+    turb_scale, turb_seed = turbulence.scale, turbulence.seed
+    rec, rec_brakes, rec_phase, status = out.states, out.brakes, out.phases, out.status
+    stopped_at, landing, spiral = out.stopped_at, out.landing, out.spiral
     n = states.shape[1]
     x = states[j].copy()
     prev = x.copy()
@@ -144,26 +161,19 @@ def _fly_one(
 
 @njit(cache=True, parallel=True, error_model="numpy", fastmath=FAST)
 def run_guided(
-    law, kind, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, lp,
-    gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status, stopped_at,
-    landing, spiral,
-):  # fmt: skip  # pragma: no cover
-    """Fly every drop of `states` (N × the model's state) up to `nsteps` steps of `dt` s,
-    guided by `law` (a compiled guidance law, LAW_SIGNATURE: `ramair.mission.gnc.laws`),
-    each with its own dynamics parameters prm[j], guidance parameters gp[j] and the law's
-    lp[j], wind profile
-    (wind_h[j], wind_v[j]) and gusts, the guidance (per-drop state gstate) setting the
-    brakes every `period` steps; record every `every` steps (rec, rec_brakes, rec_phase:
-    [:, 0] the start; as many as they hold); on the ground, the state at touchdown into
-    `landing` and its time into stopped_at. Turbulence: the Dryden table (turb_h, turb_p:
-    TURBULENCE_COLUMNS by altitude), each drop's intensity factor (0: none) and seed.
-    spiral (N × 2): the time past §8.3's spiral boundary in all and its longest spell (s)."""
+    law, states, steps, dynamics, tables, winds, guidance, turbulence, out
+):  # pragma: no cover - compiled
+    """Fly every drop of `states` (N × the model's state) up to steps.nsteps steps of
+    steps.dt s, guided by `law` (a compiled guidance law, LAW_SIGNATURE:
+    `ramair.mission.gnc.laws`), each with its own dynamics parameters (`Dynamics`; the
+    model's AeroTables `tables`), air
+    (`Winds`), guidance parameters, law parameters and guidance state (`Guidance`) and
+    turbulence (`Turbulence`), the law setting the brakes every steps.period steps; into
+    `out` (`Records`): a record every steps.every steps ([:, 0] the start; as many as they
+    hold), each drop's status, on the ground its state at touchdown and its time, and its
+    time past §8.3's spiral boundary in all and its longest spell (s)."""
     for j in prange(states.shape[0]):
-        _fly_one(
-            law, kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp,
-            lp, gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status,
-            stopped_at, landing, spiral,
-        )  # fmt: skip
+        _fly_one(law, j, states, steps, dynamics, tables, winds, guidance, turbulence, out)
 
 
 keep_cache_current(globals())
@@ -577,31 +587,14 @@ def fly(
     )
     run_guided(
         chosen.compiled,
-        first.kind,
         x,
-        dt,
-        nsteps,
-        steps,
-        nsteps + 1 if touchdown_only else record_every,
-        _gusts(gusts, n),
-        wind_h,
-        wind_v,
-        prm,
+        Steps(dt, nsteps, steps, nsteps + 1 if touchdown_only else record_every),
+        Dynamics(first.kind, prm),
         first.tables,
-        gps,
-        lps,
-        gstate,
-        turb_h,
-        turb_p,
-        turb_scale,
-        turb_seed,
-        rec,
-        rec_brakes,
-        rec_phase,
-        status,
-        stopped,
-        landing,
-        spiral,
+        Winds(_gusts(gusts, n), wind_h, wind_v),
+        Guidance(gps, lps, gstate),
+        Turbulence(turb_h, turb_p, turb_scale, turb_seed),
+        Records(rec, rec_brakes, rec_phase, status, stopped, landing, spiral),
     )
     t = np.arange(nrec) * dt * record_every
     for j in range(n):  # after a stop, hold the last record so the arrays stay rectangular

@@ -38,18 +38,19 @@ means.
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit, prange
 
 from ramair.compiled import keep_cache_current
-from ramair.dynamics.layout import Layout, Slot
 from ramair.dynamics.stepping import GROUND, wind_at
 from ramair.environment.turbulence import STATE_SIZE as TURBULENCE_SIZE
 from ramair.environment.turbulence import advance_turbulence, start_turbulence
 from ramair.errors import InputError
-from ramair.mission.closed_loop import control_period
+from ramair.layout import Layout, Slot
+from ramair.mission.closed_loop import Guidance, Steps, Turbulence, Winds, control_period
 from ramair.mission.gnc.layout import (
     FLARE,
     G0,
@@ -125,13 +126,33 @@ def _bilinear(x, y, xs, ys, table):  # pragma: no cover - compiled
     return low * (1.0 - fx) + high * fx
 
 
+#: What the reduced plant flies by: each drop's REDUCED_PARAMS (N × its Layout); the
+#: density (kg/m³) at rising altitudes (m MSL); the steady turn rate (rad/s) at symmetric
+#: brakes × asymmetric deflections (rad) at the reference density, the turn's sink over the
+#: load factor's and its horizontal airspeed over the straight glide's there.
+ReducedTables = namedtuple(
+    "ReducedTables",
+    "params rho_altitude rho turn_brake turn_deflection turn_rate turn_sink turn_speed",
+)
+#: What a batch of the reduced plant writes: each drop's status, stop time (s), touchdown
+#: (N × LANDING_SIZE) and time past the spiral boundary (N × 2).
+Landings = namedtuple("Landings", "status stopped_at landing spiral")
+
+
 @njit(cache=True, error_model="numpy")
 def _fly_reduced_one(
-    law, j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d,
-    turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
-    stopped_at, landing, spiral,
-):  # fmt: skip  # pragma: no cover - compiled
+    law, j, states, steps, plant, winds, guidance, brakes, turbulence, out
+):  # pragma: no cover - compiled
     """Drop j of a batch (run_reduced's body)."""
+    dt, nsteps, substeps = steps.dt, steps.nsteps, steps.period
+    rp, rho_h, rho = plant.params, plant.rho_altitude, plant.rho
+    turn_s, turn_d, turn_r = plant.turn_brake, plant.turn_deflection, plant.turn_rate
+    turn_w, turn_u = plant.turn_sink, plant.turn_speed
+    gusts, wind_h, wind_v = winds.gusts, winds.altitude, winds.velocity
+    gp, lp, gstate = guidance.params, guidance.law_params, guidance.state
+    turb_h, turb_p = turbulence.altitude, turbulence.table
+    turb_scale, turb_seed = turbulence.scale, turbulence.seed
+    status, stopped_at, landing, spiral = out.status, out.stopped_at, out.landing, out.spiral
     x = states[j].copy()
     gpj, lpj, gsj, rpj = gp[j], lp[j], gstate[j], rp[j]
     gj, wh, wvj = gusts[j], wind_h[j], wind_v[j]
@@ -214,25 +235,16 @@ def _fly_reduced_one(
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def run_reduced(
-    law, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d,
-    turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
-    stopped_at, landing, spiral,
-):  # fmt: skip  # pragma: no cover
-    """Fly every drop of `states` (N × STATE_SIZE) as the kinematic glider, steps of `dt`
-    s, the guidance setting its brakes every `substeps` of them; rp (N × REDUCED_PARAMS),
-    rho (kg/m³) at the rising altitudes rho_h (m MSL), turn_r (the steady turn rate, rad/s,
-    at symmetric brakes turn_s and asymmetric deflections turn_d, rad, at the reference
-    density), turn_w (the turn's sink there over the load factor's) and turn_u (its
-    horizontal airspeed over the straight glide's); brakes
-    (N × 2, rad): the left and right brakes each drop starts with (and, unguided, holds); the
-    wind, gusts and turbulence as `run_guided`'s. landing (N × LANDING_SIZE); status GROUND
-    on landing; spiral (N × 2) as run_guided's."""
+    law, states, steps, plant, winds, guidance, brakes, turbulence, out
+):  # pragma: no cover
+    """Fly every drop of `states` (N × STATE_SIZE) as the kinematic glider, steps.nsteps
+    steps of steps.dt s, the law (as `run_guided`'s) setting its brakes every steps.period
+    of them, by the plant's `ReducedTables`; brakes (N × 2, rad): the left and right brakes
+    each drop starts with (and, unguided, holds); the winds, guidance and turbulence as
+    `run_guided`'s; into `out` (`Landings`): status GROUND on landing, the touchdown, the
+    spiral times as run_guided's."""
     for j in prange(states.shape[0]):
-        _fly_reduced_one(
-            law, j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s,
-            turn_d, turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale,
-            turb_seed, status, stopped_at, landing, spiral,
-        )  # fmt: skip
+        _fly_reduced_one(law, j, states, steps, plant, winds, guidance, brakes, turbulence, out)
 
 
 keep_cache_current(globals())
@@ -571,16 +583,27 @@ def fly_reduced(
     stopped = np.full(n, np.nan)
     landing = np.full((n, LANDING_SIZE), np.nan)
     spiral = np.zeros((n, 2))
-    tables = (
-        plant.rho_altitude, plant.rho, plant.turn_brake, plant.turn_deflection,
-        plant.turn_rate, plant.turn_sink, plant.turn_speed,
+    tables = ReducedTables(
+        rp,
+        *(
+            np.ascontiguousarray(a, dtype=float)
+            for a in (
+                plant.rho_altitude, plant.rho, plant.turn_brake, plant.turn_deflection,
+                plant.turn_rate, plant.turn_sink, plant.turn_speed,
+            )
+        ),
     )  # fmt: skip
     run_reduced(
-        chosen.compiled, x, dt, round(duration / dt), int(substeps), _gusts(None, n), wind_h,
-        wind_v, rp, *(np.ascontiguousarray(a, dtype=float) for a in tables), gps,
-        lps, np.zeros((n, GUIDANCE_STATE.size)), held, turb_h, turb_p, turb_scale, turb_seed,
-        status, stopped, landing, spiral,
-    )  # fmt: skip
+        chosen.compiled,
+        x,
+        Steps(dt, round(duration / dt), int(substeps), 0),
+        tables,
+        Winds(_gusts(None, n), wind_h, wind_v),
+        Guidance(gps, lps, np.zeros((n, GUIDANCE_STATE.size))),
+        held,
+        Turbulence(turb_h, turb_p, turb_scale, turb_seed),
+        Landings(status, stopped, landing, spiral),
+    )
     return ReducedFlight(status, stopped, landing, spiral[:, 0], spiral[:, 1], x)
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from numba import types
 
-from ramair.dynamics.layout import Layout, Slot
+from ramair.layout import Layout, Slot
 
 HOMING, LOITER, FINAL, FLARE, UNGUIDED = 0, 1, 2, 3, 4
 PHASE_NAMES = ("homing", "loiter", "final", "flare", "unguided")

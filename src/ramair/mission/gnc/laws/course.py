@@ -8,8 +8,8 @@ import numpy as np
 from numba import njit
 
 from ramair.compiled import keep_cache_current
-from ramair.dynamics.layout import Layout, Slot
 from ramair.errors import InputError
+from ramair.layout import Layout, Slot
 from ramair.mission.gnc.control import fly_rate
 from ramair.mission.gnc.glide import wrap
 from ramair.mission.gnc.laws import GuidanceLaw, compile_law

@@ -8,7 +8,7 @@ import numpy as np
 from numba import njit
 
 from ramair.compiled import keep_cache_current
-from ramair.dynamics.layout import Layout, Slot
+from ramair.layout import Layout, Slot
 from ramair.mission.gnc.control import actuate, rate_limit
 from ramair.mission.gnc.glide import air_ratio, wrap
 from ramair.mission.gnc.laws import GuidanceLaw, compile_law

@@ -7,7 +7,7 @@ import numpy as np
 from numba import njit
 
 from ramair.compiled import keep_cache_current
-from ramair.dynamics.layout import Layout
+from ramair.layout import Layout
 from ramair.mission.gnc.laws import GuidanceLaw, compile_law
 from ramair.mission.gnc.layout import GS, UNGUIDED
 

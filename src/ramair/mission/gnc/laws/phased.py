@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit
 
 from ramair.compiled import keep_cache_current
-from ramair.dynamics.layout import Layout, Slot
+from ramair.layout import Layout, Slot
 from ramair.mission.gnc.control import fly_rate
 from ramair.mission.gnc.glide import glide_brake, glide_height, glide_speed2, wrap
 from ramair.mission.gnc.laws import GuidanceLaw, compile_law

@@ -6,6 +6,10 @@ declared once, as a `Layout` of named `Slot`s with their units and meanings; fro
 the offsets the kernels index by (an IntEnum, which numba compiles to constants), the
 vector's length, the names of the output columns and the tables of docs/dynamics.md.
 A layout can extend another, so two models share the offsets of what they share.
+
+It lies at the top of the package, with frames and errors, because every layer declares
+its vectors with it: the environment (the turbulence's state), the dynamics and the
+guidance alike.
 """
 
 from __future__ import annotations
