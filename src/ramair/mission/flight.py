@@ -1,10 +1,12 @@
 """Guided flight: N drops flown in one compiled call, their guidance and control inside the
-loop (`ramair.mission.guidance`), without a call back into Python per control period.
+loop (`ramair.mission.gnc`, through the shared control period of
+`ramair.mission.closed_loop`), without a call back into Python per control period.
 
 The kernel steps any dynamics model (the 6-DOF or the 9-DOF, `ramair.dynamics.stepping`)
-with the brakes the guidance set at the start of each control period held through it; it
-stops each drop when its payload reaches the ground and interpolates the touchdown within
-the last step.
+with the brakes the law set at the start of each control period held through it; it stops
+each drop when its payload reaches the ground and interpolates the touchdown within the
+last step. The law is an argument (a compiled guidance law of `ramair.mission.gnc.laws`):
+the kernel is compiled once for every law.
 """
 
 from __future__ import annotations
