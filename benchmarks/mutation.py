@@ -35,6 +35,7 @@ TARGETS = {
     ],
     "ramair/mission/gnc/estimator.py": ["tests/mission/test_navigation.py"],
     "ramair/mission/gnc/control.py": [
+        "tests/mission/test_control.py",
         "tests/mission/test_laws.py",
         "tests/mission/test_guided.py",
         "-k",
