@@ -291,3 +291,74 @@ def test_the_homing_law_turns_at_the_largest_rate_outside_its_dead_band(small):
     assert gs[GS.RATE_CMD] == 0.0
     steer(_at(4000.0, 0.0, H0, 270.0), 0.2, 0.0, 0.0, lp, gp, gs)  # to its left
     assert gs[GS.RATE_CMD] == pytest.approx(-limit)
+
+
+def _high_ground(gp):
+    """The same parameters over ground at 1,000 m MSL (what the laws read as height is
+    above it), the payload 8 m below the canopy and the flare at 5 m: round numbers, so
+    that a height at the flare height is exactly it."""
+    gp = gp.copy()
+    gp[GP.GROUND], gp[GP.REACH], gp[GP.FLARE_HEIGHT] = 1000.0, 8.0, 5.0
+    return gp
+
+
+def _first_brake(gp, deflection: float, dt: float = 0.2) -> float:
+    """A brake line's travel in one control period from rest toward `deflection` (rad):
+    the lag's share of it, at most the line speed's."""
+    want = min(abs(deflection), gp[GP.MAX_ASYM], gp[GP.BRAKE_MAX])
+    return min((1.0 - math.exp(-dt / gp[GP.LAG])) * want, gp[GP.BRAKE_RATE] * dt)
+
+
+def test_the_homing_law_by_hand(small):
+    """Over ground at 1,000 m, 3,000 m above it, 4 km north and 300 m east of the target,
+    flying north at 25 m/s over the ground in a 5 m/s wind toward the north (20 m/s of
+    airspeed): the target is behind and to the left, so the largest rate inside the
+    spiral boundary at that airspeed is asked to the left, and the left brake moves by the
+    feedforward's deflection at this height's true airspeed; at the flare height exactly,
+    the flare."""
+    from ramair.mission.gnc.control import rate_limit
+    from ramair.mission.gnc.glide import air_ratio
+
+    model, _, _ = small
+    settings = GuidanceSettings(law="homing", navigation="true")
+    gp = _high_ground(guidance_params(model, settings, 0.0))
+    lp = law_params("homing", settings, gp)
+    steer = law("homing").steer
+    gs = _start(gp, 4000.0, 300.0, 4000.0)
+    nav = _at(4000.0, 300.0, 4000.0, 0.0, speed=25.0)
+    steer(nav, 0.2, 5.0, 0.0, lp, gp, gs)
+    limit = rate_limit(gp, 20.0)
+    assert limit < gp[GP.MAX_RATE]  # the spiral boundary's, at 20 m/s of airspeed
+    assert gs[GS.RATE_CMD] == pytest.approx(-limit)
+    assert gs[GS.COURSE_CMD] == pytest.approx(math.atan2(-300.0, -4000.0))
+    gain = gp[GP.RATE_GAIN] / air_ratio(gp, 4000.0)
+    assert air_ratio(gp, 4000.0) > 1.1
+    assert gs[GS.BRAKE_L] == pytest.approx(_first_brake(gp, gain * limit))
+    assert gs[GS.BRAKE_R] == 0.0
+    flare = gp[GP.GROUND] + gp[GP.REACH] + gp[GP.FLARE_HEIGHT]
+    steer(_at(10.0, 0.0, flare, 180.0), 0.2, 0.0, 0.0, lp, gp, gs)
+    assert gs[GS.PHASE] == FLARE
+
+
+def test_the_course_law_by_hand(small):
+    """Over ground at 1,000 m: 10° off its course, the rate asked is the course gain times
+    the error (inside every limit); 90° off, flying north at 25 m/s in a 5 m/s wind toward
+    the north, the spiral boundary's rate at 20 m/s of airspeed; at the flare height
+    exactly, the flare."""
+    from ramair.mission.gnc.control import rate_limit
+
+    model, _, _ = small
+    gp = _high_ground(guidance_params(model, COURSE, 0.0))
+    lp = law_params("course", COURSE, gp)
+    steer = law("course").steer
+    high = gp[GP.GROUND] + 3000.0
+    gs = np.zeros(GUIDANCE_STATE.size)
+    steer(_nav(80.0, high), 0.2, 0.0, 0.0, lp, gp, gs)
+    assert gs[GS.RATE_CMD] == pytest.approx(COURSE.course_gain * math.radians(10.0))
+    gs = np.zeros(GUIDANCE_STATE.size)
+    steer(_nav(0.0, high, speed=25.0), 0.2, 5.0, 0.0, lp, gp, gs)
+    assert gs[GS.RATE_CMD] == pytest.approx(rate_limit(gp, 20.0))
+    assert rate_limit(gp, 20.0) < min(gp[GP.MAX_RATE], COURSE.course_gain * math.pi / 2)
+    flare = gp[GP.GROUND] + gp[GP.REACH] + gp[GP.FLARE_HEIGHT]
+    steer(_nav(0.0, flare), 0.2, 0.0, 0.0, lp, gp, gs)
+    assert gs[GS.PHASE] == FLARE

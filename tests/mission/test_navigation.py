@@ -203,3 +203,106 @@ def test_the_gnss_error_is_a_gauss_markov_process_with_latency(gp):
         heights.append(nav[2] - low)
     assert np.std(heights) == pytest.approx(gp[GP.SIGMA_AGL], rel=0.25)
     assert abs(np.mean(heights)) < 0.05
+
+
+def _kalman(x, p, vn, ve, fn, fe, heading, speed, gp):
+    """One fix's update of the estimator's filter, written here with numpy's matrices from
+    its docstring: v_g = F + e + V (cos(ψ_m − β), sin(ψ_m − β)), its noise along ψ and
+    across it."""
+    c, s = math.cos(heading - x[2]), math.sin(heading - x[2])
+    h = np.array([[1.0, 0.0, speed * s], [0.0, 1.0, -speed * c]])
+    y = np.array([vn - (fn + x[0] + speed * c), ve - (fe + x[1] + speed * s)])
+    common = gp[GP.EST_NOISE] ** 2 + gp[GP.SIGMA_VELOCITY] ** 2
+    along = common + (gp[GP.EST_SIGMA_SPEED] * speed) ** 2
+    across = common + (speed * gp[GP.SIGMA_HEADING]) ** 2
+    turn = np.array([[c, -s], [s, c]])
+    r = turn @ np.diag([along, across]) @ turn.T
+    gain = p @ h.T @ np.linalg.inv(h @ p @ h.T + r)
+    return x + gain @ y, p - gain @ h @ p
+
+
+def test_each_fix_is_the_kalman_update_of_its_docstring(gp):
+    """Settled, three fixes on headings 30°, 75° and 120° with a wind error and a bias:
+    each update of the state and covariance is the extended Kalman filter's, computed here
+    with matrices (to 1e-9), the estimate the forecast plus the state."""
+    gs = _state(gp)
+    gs[GS.EST_STEADY] = EST_SETTLE  # settled: the next fix is taken
+    bias = math.radians(2.0)
+    for deg in (30.0, 75.0, 120.0):
+        psi = math.radians(deg)
+        x = gs[GS.EST : GS.EST + 3].copy()
+        p = gs[GS.EST_P : GS.EST_P + 9].reshape(3, 3).copy()
+        v = glide_airspeed(gp, 0.0, H)
+        vn = FORECAST[0] + ERROR[0] + v * math.cos(psi)
+        ve = FORECAST[1] + ERROR[1] + v * math.sin(psi)
+        estimate_wind(vn, ve, H, psi + bias, 0.0, gp, gs)
+        want_x, want_p = _kalman(x, p, vn, ve, *FORECAST, psi + bias, v, gp)
+        assert gs[GS.EST : GS.EST + 3] == pytest.approx(want_x, abs=1e-9)
+        assert gs[GS.EST_P : GS.EST_P + 9] == pytest.approx(want_p.ravel(), abs=1e-9)
+        assert (gs[GS.WIND_N], gs[GS.WIND_E]) == pytest.approx(
+            (FORECAST[0] + want_x[0], FORECAST[1] + want_x[1]), abs=1e-9
+        )
+
+
+def test_fixes_with_the_brakes_held_on_are_taken(gp):
+    """Brakes held even at a fifth of the glide table's range are a steady glide: the fixes
+    are taken (the airspeed is the table's at that brake), and the error found."""
+    gs = _state(gp)
+    brake = 0.2 * gp[GP.GLIDE_BRAKE]
+    gs[GS.BRAKE_L] = gs[GS.BRAKE_R] = gs[GS.EST_BRAKE] = brake
+    for k in range(600):
+        psi = 0.3 if (k // 150) % 2 == 0 else 1.9
+        v = glide_airspeed(gp, brake, H)
+        vn = FORECAST[0] + ERROR[0] + v * math.cos(psi)
+        ve = FORECAST[1] + ERROR[1] + v * math.sin(psi)
+        estimate_wind(vn, ve, H, psi, 0.0, gp, gs)
+    assert gs[GS.EST_UPDATES] > 500
+    assert _error(gs) == pytest.approx(ERROR, abs=0.05)
+
+
+def test_the_forecast_table_is_interpolated_and_held_beyond_its_ends(gp):
+    """A forecast rising linearly with height (the table every FORECAST_STEP m): read
+    between its points exactly, held at its top beyond the table and at its bottom below
+    the ground; with no table at all (no forecast), calm."""
+    from ramair.mission.gnc.layout import FORECAST_POINTS
+
+    table = gp.copy()
+    step = table[GP.FORECAST_STEP]
+    heights = step * np.arange(FORECAST_POINTS)
+    table[GP.FORECAST_N : GP.FORECAST_N + FORECAST_POINTS] = 0.001 * heights
+    table[GP.FORECAST_E : GP.FORECAST_E + FORECAST_POINTS] = -0.002 * heights
+    for h in (35.0, 1234.5, heights[-2] + 0.25 * step):
+        assert forecast_at(table, table[GP.GROUND] + h) == pytest.approx((0.001 * h, -0.002 * h))
+    top = heights[-1]
+    assert forecast_at(table, table[GP.GROUND] + top + 500.0) == pytest.approx(
+        (0.001 * top, -0.002 * top)
+    )
+    assert forecast_at(table, table[GP.GROUND] - 50.0) == pytest.approx((0.0, 0.0))
+    table[GP.FORECAST_STEP] = 0.0
+    assert forecast_at(table, 3000.0) == (0.0, 0.0)
+
+
+def test_a_restarted_estimator_is_its_prior_whatever_it_held(gp):
+    """start_estimator over a state full of an old drop's numbers: the state zero, the
+    covariance exactly the prior's diagonal, no updates."""
+    gs = np.full(GUIDANCE_STATE.size, 7.0)
+    start_estimator(H, gp, gs)
+    p = gs[GS.EST_P : GS.EST_P + 9].reshape(3, 3)
+    prior = np.diag([gp[GP.EST_SIGMA_WIND] ** 2] * 2 + [max(gp[GP.HEADING_BIAS], 1e-4) ** 2])
+    assert np.array_equal(p, prior)
+    assert np.array_equal(gs[GS.EST : GS.EST + 3], np.zeros(3))
+    assert gs[GS.EST_UPDATES] == 0.0 and gs[GS.EST_H] == H
+
+
+def test_the_bias_is_not_forgotten_with_height(gp):
+    """Carried down 800 m without a fix, the wind error decays as the forecast's error
+    decorrelates, but the heading sensor's bias — the sensor's, not the air's — and its
+    variance stay."""
+    gs = _state(gp)
+    gs[GS.EST], gs[GS.EST + 1], gs[GS.EST + 2] = 1.0, -1.0, 0.03
+    gs[GS.EST_P + 8] = 0.01
+    estimate_wind(0.0, 0.0, H - 800.0, 0.0, math.radians(10.0), gp, gs)  # turning: no fix
+    rho = math.exp(-800.0 / gp[GP.EST_CORRELATION])
+    assert (gs[GS.EST], gs[GS.EST + 1]) == pytest.approx((rho, -rho))
+    assert gs[GS.EST + 2] == 0.03
+    assert gs[GS.EST_P + 8] == 0.01

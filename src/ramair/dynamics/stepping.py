@@ -101,12 +101,13 @@ def stop_code(kind, x, prm, reach):  # pragma: no cover - compiled
     return RUNNING
 
 
-@njit(cache=True, error_model="numpy", fastmath=FAST)
+@njit(cache=True, inline="always")
 def step_one(
     kind, x, t, dt, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab, kd, ksum, tmp, air, work
 ):  # pragma: no cover - compiled
-    # One derivative in the loop, inlined once (four inlined copies took LLVM minutes to
-    # compile); its output kd is summed into ksum with RK4's weights as it comes, so no
+    # Inlined into each loop that steps (a call a step, with its views of `air`, cost the
+    # 6-DOF 2.5× its speed: 7,100× real time against 17,700×); one derivative in it, inlined
+    # once (four inlined copies took LLVM minutes to compile); its output kd is summed into ksum with RK4's weights as it comes, so no
     # stage array is chosen per stage. The middle two stages share their time and brakes.
     # air (12): the wind, its gradient with altitude and its rate; then the turbulence's
     # gust (NED, m/s), held through the step and added to the wind at every stage.
@@ -139,7 +140,7 @@ def step_one(
         x[i] += dt / 6.0 * ksum[i]
 
 
-@njit(cache=True, error_model="numpy", fastmath=FAST)
+@njit(cache=True, inline="always")
 def _advance(
     kind, j, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab,
     rec, status, stopped_at,

@@ -80,20 +80,14 @@ Dynamics = namedtuple("Dynamics", "kind params")
 Records = namedtuple("Records", "states brakes phases status stopped_at landing spiral")
 
 
-@njit(cache=True, error_model="numpy", fastmath=FAST)
+@njit(cache=True, inline="always")
 def _fly_one(
-    law, j, states, steps, dynamics, tab, winds, guidance, turbulence, out
-):  # pragma: no cover - compiled
-    """Drop j of a batch (run_guided's body), flown by the guidance law `law`
-    (LAW_SIGNATURE)."""
-    dt, nsteps, period, every = steps.dt, steps.nsteps, steps.period, steps.every
-    kind, prm = dynamics.kind, dynamics.params
-    gusts, wind_h, wind_v = winds.gusts, winds.altitude, winds.velocity
-    gp, lp, gstate = guidance.params, guidance.law_params, guidance.state
-    turb_h, turb_p = turbulence.altitude, turbulence.table
-    turb_scale, turb_seed = turbulence.scale, turbulence.seed
-    rec, rec_brakes, rec_phase, status = out.states, out.brakes, out.phases, out.status
-    stopped_at, landing, spiral = out.stopped_at, out.landing, out.spiral
+    law, kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, lp,
+    gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status,
+    stopped_at, landing, spiral,
+):  # fmt: skip  # pragma: no cover - compiled
+    """Drop j of a batch (run_guided's body, inlined into its parallel loop: called, the
+    body flew the 6-DOF 1.65× slower), flown by the guidance law `law` (LAW_SIGNATURE)."""
     n = states.shape[1]
     x = states[j].copy()
     prev = x.copy()
@@ -162,6 +156,22 @@ def _fly_one(
 
 
 @njit(cache=True, parallel=True, error_model="numpy", fastmath=FAST)
+def _run_guided(
+    law, kind, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, lp,
+    gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status,
+    stopped_at, landing, spiral,
+):  # fmt: skip  # pragma: no cover
+    """run_guided's parallel loop, over the records' arrays: unpacked inside a parallel
+    loop, a record's arrays lost the drops' status."""
+    for j in prange(states.shape[0]):
+        _fly_one(
+            law, kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp,
+            lp, gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase,
+            status, stopped_at, landing, spiral,
+        )  # fmt: skip
+
+
+@njit(cache=True)
 def run_guided(
     law, states, steps, dynamics, tables, winds, guidance, turbulence, out
 ):  # pragma: no cover - compiled
@@ -174,8 +184,13 @@ def run_guided(
     `out` (`Records`): a record every steps.every steps ([:, 0] the start; as many as they
     hold), each drop's status, on the ground its state at touchdown and its time, and its
     time past §8.3's spiral boundary in all and its longest spell (s)."""
-    for j in prange(states.shape[0]):
-        _fly_one(law, j, states, steps, dynamics, tables, winds, guidance, turbulence, out)
+    _run_guided(
+        law, dynamics.kind, states, steps.dt, steps.nsteps, steps.period, steps.every,
+        winds.gusts, winds.altitude, winds.velocity, dynamics.params, tables, guidance.params,
+        guidance.law_params, guidance.state, turbulence.altitude, turbulence.table,
+        turbulence.scale, turbulence.seed, out.states, out.brakes, out.phases, out.status,
+        out.stopped_at, out.landing, out.spiral,
+    )  # fmt: skip
 
 
 keep_cache_current(globals())

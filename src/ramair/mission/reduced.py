@@ -139,20 +139,14 @@ ReducedTables = namedtuple(
 Landings = namedtuple("Landings", "status stopped_at landing spiral")
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always")
 def _fly_reduced_one(
-    law, j, states, steps, plant, winds, guidance, brakes, turbulence, out
-):  # pragma: no cover - compiled
-    """Drop j of a batch (run_reduced's body)."""
-    dt, nsteps, substeps = steps.dt, steps.nsteps, steps.period
-    rp, rho_h, rho = plant.params, plant.rho_altitude, plant.rho
-    turn_s, turn_d, turn_r = plant.turn_brake, plant.turn_deflection, plant.turn_rate
-    turn_w, turn_u = plant.turn_sink, plant.turn_speed
-    gusts, wind_h, wind_v = winds.gusts, winds.altitude, winds.velocity
-    gp, lp, gstate = guidance.params, guidance.law_params, guidance.state
-    turb_h, turb_p = turbulence.altitude, turbulence.table
-    turb_scale, turb_seed = turbulence.scale, turbulence.seed
-    status, stopped_at, landing, spiral = out.status, out.stopped_at, out.landing, out.spiral
+    law, j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d,
+    turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
+    stopped_at, landing, spiral,
+):  # fmt: skip  # pragma: no cover - compiled
+    """Drop j of a batch (run_reduced's body, inlined into its parallel loop as
+    `flight._fly_one` is)."""
     x = states[j].copy()
     gpj, lpj, gsj, rpj = gp[j], lp[j], gstate[j], rp[j]
     gj, wh, wvj = gusts[j], wind_h[j], wind_v[j]
@@ -233,7 +227,7 @@ def _fly_reduced_one(
         states[j, i] = x[i]
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True)
 def run_reduced(
     law, states, steps, plant, winds, guidance, brakes, turbulence, out
 ):  # pragma: no cover
@@ -243,8 +237,29 @@ def run_reduced(
     each drop starts with (and, unguided, holds); the winds, guidance and turbulence as
     `run_guided`'s; into `out` (`Landings`): status GROUND on landing, the touchdown, the
     spiral times as run_guided's."""
+    _run_reduced(
+        law, states, steps.dt, steps.nsteps, steps.period, winds.gusts, winds.altitude,
+        winds.velocity, plant.params, plant.rho_altitude, plant.rho, plant.turn_brake,
+        plant.turn_deflection, plant.turn_rate, plant.turn_sink, plant.turn_speed,
+        guidance.params, guidance.law_params, guidance.state, brakes, turbulence.altitude,
+        turbulence.table, turbulence.scale, turbulence.seed, out.status, out.stopped_at,
+        out.landing, out.spiral,
+    )  # fmt: skip
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _run_reduced(
+    law, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d,
+    turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
+    stopped_at, landing, spiral,
+):  # fmt: skip  # pragma: no cover
+    """run_reduced's parallel loop, over the records' arrays (`flight._run_guided`)."""
     for j in prange(states.shape[0]):
-        _fly_reduced_one(law, j, states, steps, plant, winds, guidance, brakes, turbulence, out)
+        _fly_reduced_one(
+            law, j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s,
+            turn_d, turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale,
+            turb_seed, status, stopped_at, landing, spiral,
+        )  # fmt: skip
 
 
 keep_cache_current(globals())
