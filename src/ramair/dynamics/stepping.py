@@ -105,9 +105,10 @@ def stop_code(kind, x, prm, reach):  # pragma: no cover - compiled
 def step_one(
     kind, x, t, dt, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab, kd, ksum, tmp, air, work
 ):  # pragma: no cover - compiled
-    # Inlined into each loop that steps (a call a step, with its views of `air`, cost the
-    # 6-DOF 2.5× its speed: 7,100× real time against 17,700×); one derivative in it, inlined
-    # once (four inlined copies took LLVM minutes to compile); its output kd is summed into ksum with RK4's weights as it comes, so no
+    # Inlined into each loop that steps, and that loop into its parallel loop (called, the
+    # 6-DOF flew 7,100× real time against 17,700×: the parallel loop's arrays are noalias);
+    # one derivative in it, inlined once (four inlined copies took LLVM minutes to
+    # compile); its output kd is summed into ksum with RK4's weights as it comes, so no
     # stage array is chosen per stage. The middle two stages share their time and brakes.
     # air (12): the wind, its gradient with altitude and its rate; then the turbulence's
     # gust (NED, m/s), held through the step and added to the wind at every stage.
