@@ -39,7 +39,7 @@ TARGETS = {
         "tests/mission/test_laws.py",
         "tests/mission/test_guided.py",
         "-k",
-        "laws or integral or rate_loop or spiral or homing or course",
+        "control or laws or integral or rate_loop or spiral or homing or course",
     ],
     "ramair/mission/gnc/laws/phased.py": ["tests/mission/test_laws.py"],
     "ramair/mission/gnc/laws/homing.py": ["tests/mission/test_laws.py", "-k", "homing or registry"],

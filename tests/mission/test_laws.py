@@ -311,11 +311,11 @@ def _first_brake(gp, deflection: float, dt: float = 0.2) -> float:
 
 def test_the_homing_law_by_hand(small):
     """Over ground at 1,000 m, 3,000 m above it, 4 km north and 300 m east of the target,
-    flying north at 25 m/s over the ground in a 5 m/s wind toward the north (20 m/s of
-    airspeed): the target is behind and to the left, so the largest rate inside the
-    spiral boundary at that airspeed is asked to the left, and the left brake moves by the
-    feedforward's deflection at this height's true airspeed; at the flare height exactly,
-    the flare."""
+    flying north at 20 m/s through the air in a wind of (3, 4) m/s (north, east) and
+    descending: the target is behind, a little to the right of the tail, so the largest
+    rate inside the spiral boundary at that airspeed is asked to the right, and the right
+    brake moves by the feedforward's deflection at this height's true airspeed; at the
+    flare height exactly, the flare."""
     from ramair.mission.gnc.control import rate_limit
     from ramair.mission.gnc.glide import air_ratio
 
@@ -325,16 +325,17 @@ def test_the_homing_law_by_hand(small):
     lp = law_params("homing", settings, gp)
     steer = law("homing").steer
     gs = _start(gp, 4000.0, 300.0, 4000.0)
-    nav = _at(4000.0, 300.0, 4000.0, 0.0, speed=25.0)
-    steer(nav, 0.2, 5.0, 0.0, lp, gp, gs)
+    nav = _at(4000.0, 300.0, 4000.0, 0.0)
+    nav[3], nav[4], nav[5] = 20.0 + 3.0, 4.0, 4.5  # the air's 20 m/s north, the wind, sink
+    steer(nav, 0.2, 3.0, 4.0, lp, gp, gs)
     limit = rate_limit(gp, 20.0)
     assert limit < gp[GP.MAX_RATE]  # the spiral boundary's, at 20 m/s of airspeed
-    assert gs[GS.RATE_CMD] == pytest.approx(-limit)
+    assert gs[GS.RATE_CMD] == pytest.approx(limit)
     assert gs[GS.COURSE_CMD] == pytest.approx(math.atan2(-300.0, -4000.0))
     gain = gp[GP.RATE_GAIN] / air_ratio(gp, 4000.0)
     assert air_ratio(gp, 4000.0) > 1.1
-    assert gs[GS.BRAKE_L] == pytest.approx(_first_brake(gp, gain * limit))
-    assert gs[GS.BRAKE_R] == 0.0
+    assert gs[GS.BRAKE_R] == pytest.approx(_first_brake(gp, gain * limit))
+    assert gs[GS.BRAKE_L] == 0.0
     flare = gp[GP.GROUND] + gp[GP.REACH] + gp[GP.FLARE_HEIGHT]
     steer(_at(10.0, 0.0, flare, 180.0), 0.2, 0.0, 0.0, lp, gp, gs)
     assert gs[GS.PHASE] == FLARE
