@@ -343,8 +343,9 @@ def test_the_homing_law_by_hand(small):
 
 def test_the_course_law_by_hand(small):
     """Over ground at 1,000 m: 10° off its course, the rate asked is the course gain times
-    the error (inside every limit); 90° off, flying north at 25 m/s in a 5 m/s wind toward
-    the north, the spiral boundary's rate at 20 m/s of airspeed; at the flare height
+    the error (inside every limit); some 80° off, flying north at 20 m/s through the air
+    in a wind of (3, 4) m/s and descending, the spiral boundary's rate at that airspeed; at
+    the flare height
     exactly, the flare."""
     from ramair.mission.gnc.control import rate_limit
 
@@ -357,7 +358,9 @@ def test_the_course_law_by_hand(small):
     steer(_nav(80.0, high), 0.2, 0.0, 0.0, lp, gp, gs)
     assert gs[GS.RATE_CMD] == pytest.approx(COURSE.course_gain * math.radians(10.0))
     gs = np.zeros(GUIDANCE_STATE.size)
-    steer(_nav(0.0, high, speed=25.0), 0.2, 5.0, 0.0, lp, gp, gs)
+    nav = _nav(0.0, high)
+    nav[3], nav[4], nav[5] = 20.0 + 3.0, 4.0, 4.5  # the air's 20 m/s north, the wind, sink
+    steer(nav, 0.2, 3.0, 4.0, lp, gp, gs)
     assert gs[GS.RATE_CMD] == pytest.approx(rate_limit(gp, 20.0))
     assert rate_limit(gp, 20.0) < min(gp[GP.MAX_RATE], COURSE.course_gain * math.pi / 2)
     flare = gp[GP.GROUND] + gp[GP.REACH] + gp[GP.FLARE_HEIGHT]
