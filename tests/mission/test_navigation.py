@@ -296,13 +296,18 @@ def test_a_restarted_estimator_is_its_prior_whatever_it_held(gp):
 
 def test_the_bias_is_not_forgotten_with_height(gp):
     """Carried down 800 m without a fix, the wind error decays as the forecast's error
-    decorrelates, but the heading sensor's bias — the sensor's, not the air's — and its
+    decorrelates (its variance back toward the prior's as a Gauss–Markov process in
+    height), but the heading sensor's bias — the sensor's, not the air's — and its
     variance stay."""
     gs = _state(gp)
     gs[GS.EST], gs[GS.EST + 1], gs[GS.EST + 2] = 1.0, -1.0, 0.03
     gs[GS.EST_P + 8] = 0.01
+    gs[GS.EST_P] = 0.5  # a wind error's variance already shrunk by fixes
     estimate_wind(0.0, 0.0, H - 800.0, 0.0, math.radians(10.0), gp, gs)  # turning: no fix
     rho = math.exp(-800.0 / gp[GP.EST_CORRELATION])
     assert (gs[GS.EST], gs[GS.EST + 1]) == pytest.approx((rho, -rho))
+    # the Gauss–Markov process in height: ρ² of the old variance, and the prior's rest
+    sigma2 = gp[GP.EST_SIGMA_WIND] ** 2
+    assert gs[GS.EST_P] == pytest.approx(rho**2 * 0.5 + sigma2 * (1.0 - rho**2), rel=1e-12)
     assert gs[GS.EST + 2] == 0.03
     assert gs[GS.EST_P + 8] == 0.01
