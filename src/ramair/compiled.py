@@ -122,7 +122,7 @@ def keep_cache_current(namespace: dict) -> None:
 
 #: What a first run compiles, and about how long it takes on the README's machine (s):
 #: `ramair warm-up` after installing does it ahead (benchmarks/bench_startup.py).
-COMPILE_SECONDS = 80
+COMPILE_SECONDS = 180
 
 
 @contextmanager
