@@ -145,6 +145,26 @@ Altitude = Annotated[float, typer.Option(help="Altitude, m (ISA, -1000 to 30000)
 FLIGHT_ALTITUDES = (-1000.0, 30_000.0)
 
 
+#: `--examples`: ramair's examples folder, for the commands that run on the shipped files.
+ExamplesOption = Annotated[
+    Path | None,
+    typer.Option(
+        "--examples",
+        help="The examples folder of ramair's repository [default: found beside it].",
+        show_default=False,
+    ),
+]
+
+
+def examples_folder(given: Path | None, default: Path) -> Path:
+    """The examples folder asked (`--examples`), or `default`; one that is not a folder is
+    refused naming the option."""
+    folder = Path(given or default)
+    if not folder.is_dir():
+        raise InputError("--examples", str(folder), "is not a folder (give ramair's examples/)")
+    return folder
+
+
 def plot_option(what: str) -> Any:
     """A `--plot PATH` option writing `what`."""
     return typer.Option(help=f"Write {what} to this PNG (or .pdf, .svg).", metavar="PATH")

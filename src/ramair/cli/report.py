@@ -12,11 +12,13 @@ from rich.text import Text
 
 from ramair.cli.app import app
 from ramair.cli.common import (
+    ExamplesOption,
     JsonFlag,
     SystemFile,
     check_altitude,
     check_outputs,
     command,
+    examples_folder,
     in_range,
     inputs_of,
     load,
@@ -37,13 +39,7 @@ def reproduce_cmd(
             "--out", help="Folder for index.html, the figures and the claims; made if missing."
         ),
     ] = Path("ramair-reproduction"),
-    examples: Annotated[
-        Path | None,
-        typer.Option(
-            help="The examples folder of ramair's repository [default: found beside it].",
-            show_default=False,
-        ),
-    ] = None,
+    examples: ExamplesOption = None,
     json_out: JsonFlag = False,
 ) -> None:
     """Redraw the reference's figures from ramair's models and judge every quantitative
@@ -51,10 +47,7 @@ def reproduce_cmd(
     from ramair.report.reproduce import EXAMPLES, reproduce
 
     check_output_folder(out_dir, "--out")
-    folder = examples or EXAMPLES
-    if not Path(folder).is_dir():
-        raise InputError("--examples", str(folder), "is not a folder (give ramair's examples/)")
-    result = reproduce(out_dir, folder)
+    result = reproduce(out_dir, examples_folder(examples, EXAMPLES))
     if json_out:
         print_json(result.to_dict())
         return

@@ -3,25 +3,22 @@
 from __future__ import annotations
 
 import sys
-from pathlib import Path
-from typing import Annotated
-
-import typer
 
 from ramair.cli.app import app
-from ramair.cli.common import JsonFlag, command, print_json, show, text_table
-from ramair.errors import InputError
+from ramair.cli.common import (
+    ExamplesOption,
+    JsonFlag,
+    command,
+    examples_folder,
+    print_json,
+    show,
+    text_table,
+)
 
 
 @command(app, "warm-up", options={"examples": "--examples"})
 def warm_up_cmd(
-    examples: Annotated[
-        Path | None,
-        typer.Option(
-            help="The examples folder of ramair's repository [default: found beside it].",
-            show_default=False,
-        ),
-    ] = None,
+    examples: ExamplesOption = None,
     json_out: JsonFlag = False,
 ) -> None:
     """Compile every compiled kernel once (guided flight in the 6-DOF, 9-DOF and reduced
@@ -30,9 +27,7 @@ def warm_up_cmd(
     installing. Prints what each part took; a second run loads them from the cache."""
     from ramair.warmup import EXAMPLES, warm_up
 
-    folder = examples or EXAMPLES
-    if not Path(folder).is_dir():
-        raise InputError("--examples", str(folder), "is not a folder (give ramair's examples/)")
+    folder = examples_folder(examples, EXAMPLES)
 
     def progress(part: str) -> None:
         print(f"ramair: compiling {part} …", file=sys.stderr, flush=True)
