@@ -366,3 +366,262 @@ def test_the_course_law_by_hand(small):
     flare = gp[GP.GROUND] + gp[GP.REACH] + gp[GP.FLARE_HEIGHT]
     steer(_nav(0.0, flare), 0.2, 0.0, 0.0, lp, gp, gs)
     assert gs[GS.PHASE] == FLARE
+
+
+# --- the phased law's decisions, branch by branch ------------------------------------------
+
+
+def _loitering(gp, side: float = 1.0) -> np.ndarray:
+    """A guidance state loitering, its final flying south (the target's line from the north
+    in calm air), on S-turn side `side`."""
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE], gs[GS.SIDE] = 1.0, side
+    return gs
+
+
+def test_the_phased_parameters_by_default_and_from_a_forecast(small):
+    """Without settings, the final leg is FINAL_TIME of the unbraked glide and the S-turns'
+    half width the turn's diameter at the rate reached; with a forecast wind linear in
+    height, the final's wind is its mean over the final's layer (the leg at the unbraked
+    slope) and the near wind its mean over the next layer up: both by hand."""
+    from ramair.mission.gnc.laws.phased import NEAR, PP
+    from ramair.mission.settings import FINAL_TIME
+
+    model, _, _ = small
+    gp = guidance_params(model, ORACLE, 0.0)
+    lp = law_params("phased", ORACLE, gp)
+    u0, w0, rate = gp[GP.AIRSPEED], gp[GP.SINK], gp[GP.TURN_RATE]
+    assert lp[PP.FINAL_LEG] == pytest.approx(FINAL_TIME * u0)
+    assert lp[PP.HALF_WIDTH] == pytest.approx(2.0 * u0 / rate)
+    assert lp[PP.FINAL_WIND_KNOWN] == 0.0
+    chosen = replace(ORACLE, final_leg=600.0, half_width=90.0)
+    lp = law_params("phased", chosen, gp)
+    assert (lp[PP.FINAL_LEG], lp[PP.HALF_WIDTH]) == (600.0, 90.0)
+    assert lp[PP.DEAD_BAND] == ORACLE.dead_band and lp[PP.COURSE_GAIN] == ORACLE.course_gain
+    # north 2 + 0.01 h, east −1 − 0.002 h (m/s, h in m above the ground at 0)
+    forecast = WindProfile(np.array([0.0, 4000.0]), np.array([[2.0, -1.0, 0.0], [42.0, -9.0, 0.0]]))
+    lp = law_params("phased", ORACLE, gp, forecast)
+    layer = FINAL_TIME * u0 * w0 / u0
+    assert lp[PP.FINAL_LAYER] == pytest.approx(layer)
+    assert lp[PP.FINAL_WIND_KNOWN] == 1.0
+    assert lp[PP.FINAL_WIND_N] == pytest.approx(2.0 + 0.01 * layer / 2)
+    assert lp[PP.FINAL_WIND_E] == pytest.approx(-1.0 - 0.002 * layer / 2)
+    middle = 0.5 * (1.0 + NEAR) * layer
+    assert lp[PP.NEAR_WIND_N] == pytest.approx(2.0 + 0.01 * middle)
+    assert lp[PP.NEAR_WIND_E] == pytest.approx(-1.0 - 0.002 * middle)
+
+
+def test_the_final_direction_into_the_wind_or_in_calm_air_toward_the_target(phased):
+    """Into the wind (toward where the air comes from) at or above the calm wind; below it
+    kept as it is, or taken from the canopy to the target, north when over it."""
+    from ramair.mission.gnc.laws.phased import set_final_direction
+
+    gp, lp, PP = phased
+    calm = lp[PP.CALM_WIND]
+    gs = np.zeros(GUIDANCE_STATE.size)
+    set_final_direction(100.0, 0.0, 0.0, -calm, lp, gs, True)  # blowing west: into it, east
+    assert (gs[GS.FINAL_N], gs[GS.FINAL_E]) == pytest.approx((0.0, 1.0))
+    set_final_direction(100.0, 0.0, 0.5 * calm, 0.0, lp, gs, True)  # calm: kept
+    assert (gs[GS.FINAL_N], gs[GS.FINAL_E]) == pytest.approx((0.0, 1.0))
+    set_final_direction(300.0, -400.0, 0.5 * calm, 0.0, lp, gs, False)  # to the target
+    assert (gs[GS.FINAL_N], gs[GS.FINAL_E]) == pytest.approx((-0.6, 0.8))
+    set_final_direction(0.5, 0.5, 0.0, 0.0, lp, gs, False)  # over it
+    assert (gs[GS.FINAL_N], gs[GS.FINAL_E]) == (1.0, 0.0)
+
+
+def test_aloft_the_final_is_planned_by_the_forecasts_low_wind_and_near_it_corrected(phased):
+    """Homing high up in a wind from the north, with a forecast whose final wind blows from
+    the west: the final's direction is into the forecast's wind (west), not the wind met
+    aloft. Within NEAR final layers of the ground, the forecast's final wind is corrected
+    by the wind met less the forecast's there: met (−3, 4) m/s, near (0, 2), final (0, 5)
+    → (−3, 7), and the final aims into that."""
+    from ramair.mission.gnc.laws.phased import NEAR
+
+    gp, lp, PP = phased
+    lp = lp.copy()
+    lp[PP.FINAL_WIND_KNOWN], lp[PP.FINAL_LAYER] = 1.0, 100.0
+    lp[PP.FINAL_WIND_N], lp[PP.FINAL_WIND_E] = 0.0, 5.0
+    lp[PP.NEAR_WIND_N], lp[PP.NEAR_WIND_E] = 0.0, 2.0
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    gs = _start(gp, 4000.0, 0.0)
+    steer(gp, lp, gs, _at(4000.0, 0.0, ground + 2000.0, 180.0), -8.0, 0.0)
+    assert (gs[GS.FINAL_N], gs[GS.FINAL_E]) == pytest.approx((0.0, -1.0))
+    gs = _start(gp, 4000.0, 0.0)
+    steer(gp, lp, gs, _at(4000.0, 0.0, ground + NEAR * 100.0 - 1.0, 180.0), -3.0, 4.0)
+    assert (gs[GS.FINAL_N], gs[GS.FINAL_E]) == pytest.approx(
+        (3.0 / math.hypot(3.0, 7.0), -7.0 / math.hypot(3.0, 7.0))
+    )
+    gs = _start(gp, 4000.0, 0.0)  # in its final the direction is not replanned
+    gs[GS.PHASE] = 2.0
+    steer(gp, lp, gs, _at(4000.0, 0.0, ground + 2000.0, 180.0), -8.0, 0.0)
+    assert (gs[GS.FINAL_N], gs[GS.FINAL_E]) == (-1.0, 0.0)
+
+
+def steer(gp, lp, gs, nav, wind_n=0.0, wind_e=0.0):
+    law("phased").steer(nav, 0.2, wind_n, wind_e, lp, gp, gs)
+
+
+def test_a_loiter_blown_beyond_the_leash_goes_back_to_the_loiter_point(phased):
+    """Loitering more than LEASH half widths from L: the course asked is the bearing to L;
+    within it, an S-turn leg."""
+    from ramair.mission.gnc.laws.phased import LEASH
+
+    gp, lp, PP = phased
+    leg, half = lp[PP.FINAL_LEG], lp[PP.HALF_WIDTH]
+    gs = _loitering(gp)
+    e = -(LEASH * half + 10.0)  # west of L
+    steer(gp, lp, gs, _at(leg + 30.0, e, H0, 0.0))
+    assert gs[GS.COURSE_CMD] == pytest.approx(math.atan2(-e, leg - (leg + 30.0)))
+    gs = _loitering(gp)
+    steer(gp, lp, gs, _at(leg + 30.0, -(LEASH * half - 10.0), H0, 0.0))
+    # beyond the half width on side +1 (west): the side flips, the leg runs east, leaning
+    # back south toward L by atan(30 m / half width)
+    assert gs[GS.SIDE] == -1.0
+    assert gs[GS.COURSE_CMD] == pytest.approx(0.5 * math.pi - math.atan2(-30.0, half))
+
+
+def test_an_s_turn_leg_runs_across_the_wind_leaning_back_toward_the_loiter_point(phased):
+    """On S-turn side +1 (the right of the final direction, south: west), 40 m past L
+    toward the target and 20 m across: the leg's course is west (the final direction
+    turned right by 90°) leaning back north by atan(40 / half width); on side −1, east
+    leaning back the same way."""
+    gp, lp, PP = phased
+    leg, half = lp[PP.FINAL_LEG], lp[PP.HALF_WIDTH]
+    lean = math.atan2(40.0, half)
+    for side, cross_e, base in ((1.0, -20.0, -0.5 * math.pi), (-1.0, 20.0, 0.5 * math.pi)):
+        gs = _loitering(gp, side)
+        steer(gp, lp, gs, _at(leg - 40.0, cross_e, H0, 180.0))
+        assert gs[GS.SIDE] == side  # inside the half width: no reversal
+        assert gs[GS.COURSE_CMD] == pytest.approx(base + side * lean)
+
+
+def test_in_a_wind_near_the_airspeed_the_loiter_faces_it(phased):
+    """Loitering where the wind is more than STRONG_WIND of the airspeed (8 m/s from the
+    south against 10 m/s through the air): the course asked is into the wind met, turned
+    toward the wind line through L by atan(cross / half width) — not an S-turn."""
+    from ramair.mission.gnc.laws.phased import STRONG_WIND
+
+    gp, lp, PP = phased
+    leg, half = lp[PP.FINAL_LEG], lp[PP.HALF_WIDTH]
+    nav = _at(leg, -30.0, H0, 180.0, speed=2.0)  # 10 m/s south through the air, 2 over
+    assert 8.0 > STRONG_WIND * 10.0
+    gs = _loitering(gp)
+    steer(gp, lp, gs, nav, 8.0, 0.0)
+    fn, fe = gs[GS.FINAL_N], gs[GS.FINAL_E]  # into the wind: south
+    assert (fn, fe) == pytest.approx((-1.0, 0.0))
+    cross = -30.0 * fn  # right of the final direction (south): 30 m west of L is right
+    expected = math.atan2(0.0, -1.0) - math.atan2(cross, half)
+    assert math.cos(gs[GS.COURSE_CMD] - expected) == pytest.approx(1.0)
+
+
+def test_the_final_joins_its_line_into_the_wind_converging_and_no_sharper_on_the_approach(
+    phased,
+):
+    """In its final into a wind from the south (flying south, the target 600 m ahead), 40 m
+    east of the line: the course asked is along the line, turned back onto it by
+    atan(cross / max(half the distance ahead, 30 m)); on the approach (the last turn margin
+    above the flare) that intercept is at most INTERCEPT."""
+    from ramair.mission.gnc.laws.phased import INTERCEPT, LOOK_AHEAD
+
+    gp, lp, PP = phased
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE] = 2.0
+    from ramair.mission.gnc.glide import glide_height
+    from ramair.mission.gnc.layout import GLIDE_POINTS
+
+    height = 0.8 * glide_height(gp, GLIDE_POINTS - 1, -3.0, 600.0)  # no weave: less than
+    assert height > gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * lp[PP.TURN_MARGIN]  # its steepest
+    steer(gp, lp, gs, _at(600.0, 40.0, ground + height, 180.0), 3.0, 0.0)
+    cross = -600.0 * 0.0 + 40.0 * -1.0
+    expected = math.atan2(0.0, -1.0) - math.atan2(cross, LOOK_AHEAD * 600.0)
+    assert math.cos(gs[GS.COURSE_CMD] - expected) == pytest.approx(1.0, abs=1e-9)
+    approach = gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * lp[PP.TURN_MARGIN]
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE] = 2.0
+    steer(gp, lp, gs, _at(40.0, 40.0, ground + approach - 1.0, 180.0), 3.0, 0.0)
+    assert math.cos(gs[GS.COURSE_CMD] - (math.pi + INTERCEPT)) == pytest.approx(1.0)
+
+
+def test_just_past_the_target_into_the_wind_the_final_flies_on_along_its_line(phased):
+    """In its final into a wind from the south, on the approach 50 m past the target
+    along the line (less than a half width): straight on along the line (south), not back."""
+    gp, lp, PP = phased
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE] = 2.0
+    assert 50.0 < lp[PP.HALF_WIDTH]
+    approach = gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * lp[PP.TURN_MARGIN]
+    steer(gp, lp, gs, _at(-50.0, 0.0, ground + approach - 1.0, 180.0), 3.0, 0.0)
+    assert math.cos(gs[GS.COURSE_CMD] - math.pi) == pytest.approx(1.0)
+
+
+def test_with_height_to_spare_the_final_weaves_and_reverses_at_half_the_half_width(phased):
+    """In its final in calm air, on course to the target 800 m south with twice the height
+    its steepest glide needs: the course asked is off the bearing by β, cos β = steepest /
+    height, at most MAX_WEAVE, to the side of the state; past half a half width to that
+    side, the side flips."""
+    from ramair.mission.gnc.glide import glide_height
+    from ramair.mission.gnc.laws.phased import MAX_WEAVE
+    from ramair.mission.gnc.layout import GLIDE_POINTS
+
+    gp, lp, PP = phased
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    steepest = glide_height(gp, GLIDE_POINTS - 1, 0.0, 800.0)
+    for ratio in (1.2, 3.0):
+        height = ratio * steepest
+        gs = _start(gp, 4000.0, 0.0)
+        gs[GS.PHASE], gs[GS.SIDE] = 2.0, 1.0
+        steer(gp, lp, gs, _at(800.0, 0.0, ground + height, 180.0))
+        beta = min(math.acos(1.0 / ratio), MAX_WEAVE)
+        assert math.cos(gs[GS.COURSE_CMD] - (math.pi + beta)) == pytest.approx(1.0)
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE], gs[GS.SIDE] = 2.0, 1.0
+    # the final line runs south: its right is west; side +1 past half a half width west
+    steer(gp, lp, gs, _at(800.0, -(0.5 * lp[PP.HALF_WIDTH] + 5.0), ground + 3 * steepest, 180.0))
+    assert gs[GS.SIDE] == -1.0
+
+
+def test_the_final_on_course_brakes_for_its_glide_slope_and_not_while_turning(phased):
+    """In its final in calm air, on course 800 m north of the target with more height than
+    the unbraked glide spends (less than the steepest): both brakes move alike toward the
+    glide's deflection for the distance to the approach's start; 30° off course, none."""
+    from ramair.mission.gnc.glide import glide_brake, glide_height, glide_speed2
+    from ramair.mission.gnc.layout import G0, GLIDE_POINTS
+
+    gp, lp, PP = phased
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    lo = glide_height(gp, 0, 0.0, 800.0)
+    hi = glide_height(gp, GLIDE_POINTS - 1, 0.0, 800.0)
+    height = 0.5 * (lo + hi)
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE] = 2.0
+    steer(gp, lp, gs, _at(800.0, 0.0, ground + height, 180.0))
+    release = gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * lp[PP.TURN_MARGIN]
+    dive = 0.5 * (glide_speed2(gp, 0.0) - glide_speed2(gp, 0.0)) / G0
+    last = (release - dive) * max(gp[GP.GLIDE_U], 0.5) / gp[GP.GLIDE_W]
+    sym = glide_brake(gp, 0.0, 800.0 - last, height - release)
+    assert 0.0 < sym < gp[GP.GLIDE_BRAKE]
+    blend = 1.0 - math.exp(-0.2 / gp[GP.LAG]) if gp[GP.LAG] > 0.0 else 1.0
+    first = min(blend * min(sym, gp[GP.BRAKE_MAX]), gp[GP.BRAKE_RATE] * 0.2)
+    assert gs[GS.BRAKE_L] == pytest.approx(first)
+    assert gs[GS.BRAKE_R] == pytest.approx(gs[GS.BRAKE_L])
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE] = 2.0
+    steer(gp, lp, gs, _at(800.0, 0.0, ground + height, 150.0))
+    assert min(gs[GS.BRAKE_L], gs[GS.BRAKE_R]) == 0.0
+
+
+def test_inside_the_dead_band_no_turn_is_asked_and_outside_it_the_gain_times_the_error(phased):
+    """Homing toward L with its course off the bearing by less than the dead band: no turn
+    asked; off by 5°, the course gain times the error (inside the limits), the turn toward
+    the bearing."""
+    gp, lp, PP = phased
+    leg = lp[PP.FINAL_LEG]
+    gs = _start(gp, 4000.0, 0.0)
+    bearing = math.degrees(math.atan2(0.0, leg - 4000.0))  # south
+    half_band = 0.5 * math.degrees(lp[PP.DEAD_BAND])
+    steer(gp, lp, gs, _at(4000.0, 0.0, H0, bearing - half_band))
+    assert gs[GS.RATE_CMD] == 0.0
+    steer(gp, lp, gs, _at(4000.0, 0.0, H0, bearing - 5.0))
+    assert gs[GS.RATE_CMD] == pytest.approx(lp[PP.COURSE_GAIN] * math.radians(5.0))
