@@ -416,7 +416,7 @@ def test_the_final_direction_into_the_wind_or_in_calm_air_toward_the_target(phas
     kept as it is, or taken from the canopy to the target, north when over it."""
     from ramair.mission.gnc.laws.phased import set_final_direction
 
-    gp, lp, PP = phased
+    _, lp, PP = phased
     calm = lp[PP.CALM_WIND]
     gs = np.zeros(GUIDANCE_STATE.size)
     set_final_direction(100.0, 0.0, 0.0, -calm, lp, gs, True)  # blowing west: into it, east
