@@ -58,6 +58,23 @@ _IMPORT = re.compile(
 )
 
 
+#: The parallel batch kernels. Into these alone are the per-drop bodies and what they call
+#: inlined (numba's IR inlining, `into_batch_kernels`): numba's parfor passes over the
+#: inlined body made it run twice as fast (the 6-DOF's 1,000 guided drops 6.9 s of kernel
+#: against 14 s called), but inlining is most of the compile (120 s of `_run_guided`'s). A
+#: kernel of a few drops (`ramair fly`, one trajectory) calls the same bodies instead and
+#: compiles in seconds.
+BATCH_KERNELS = frozenset({"_run_guided", "_run_reduced", "run_batch", "open_batch"})
+
+
+def into_batch_kernels(expr, caller, callee) -> bool:
+    """numba's inline cost model (`@njit(inline=into_batch_kernels)`): inline the call into
+    the function being compiled when that is one of BATCH_KERNELS, and call it otherwise.
+    `caller` is the IR of the function being compiled, with everything already inlined into
+    it, so a body inlined into a batch kernel has its own calls inlined too."""
+    return caller.func_id.func_name in BATCH_KERNELS
+
+
 def _path(name: str) -> Path:
     """The file of module `name`, found beside this one (importing nothing: a lookup
     through the import system would import their packages, and with them other compiled
@@ -120,9 +137,10 @@ def keep_cache_current(namespace: dict) -> None:
             pass
 
 
-#: What a first run compiles, and about how long it takes on the README's machine (s):
-#: `ramair warm-up` after installing does it ahead (benchmarks/bench_startup.py).
-COMPILE_SECONDS = 180
+#: About how long a first run compiles on the README's machine (s): a flight's serial
+#: kernels, and a batch's parallel ones (a Monte Carlo, `fly` of many drops); `ramair
+#: warm-up` after installing does both ahead (benchmarks/bench_startup.py).
+COMPILE_SECONDS = {"flight": 35, "batch": 210}
 
 
 @contextmanager
@@ -152,8 +170,10 @@ def compile_notice(after: float = 2.0, stream=None, poll: float = 0.25) -> Itera
             held_since = held_since if held_since is not None else now
             if now - held_since >= after:
                 print(
-                    f"ramair: compiling the flight kernels once, about {COMPILE_SECONDS} s "
-                    "(cached after; `ramair warm-up` does it ahead)",
+                    "ramair: compiling the flight kernels once, about "
+                    f"{COMPILE_SECONDS['flight']} s for a flight, "
+                    f"{COMPILE_SECONDS['batch']} s for a batch's parallel kernels (cached "
+                    "after; `ramair warm-up` does it ahead)",
                     file=out,
                     flush=True,
                 )

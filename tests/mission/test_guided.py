@@ -366,10 +366,11 @@ def test_the_standard_system_in_a_light_wind(small):
 def test_a_batch_of_different_drops_flies_each_as_alone(small):
     """One compiled call with each drop's own payload mass, rigging angle, aerodynamic
     factors, guidance parameters and wind profile: every drop lands where it lands flown
-    alone — to the last bit, and to 1e-9 m for the rerigged drop, whose lines' tables are
-    its own to a few ulps; in the touchdown-only mode the touchdowns are the same and a
-    drop's records are one row. (A longer line changes the canopy's arc, whose tables a
-    batch shares: refused.)"""
+    alone — alone it flies the serial kernel (`run_serial`, its body called where the
+    batch's is inlined: rounding differs by the fused multiply-adds), to 1e-7 m after 20
+    minutes; in the touchdown-only mode the touchdowns are the same and a drop's records
+    are one row. (A longer line changes the canopy's arc, whose tables a batch shares:
+    refused.)"""
     import dataclasses
 
     from ramair.errors import InputError
@@ -395,10 +396,9 @@ def test_a_batch_of_different_drops_flies_each_as_alone(small):
     alone = [
         fly(m, starts[k], gps[k], wind=winds[k], duration=1200.0) for k, m in enumerate(models)
     ]
-    for k in (0, 1, 3):
-        assert np.array_equal(batch.landing[k], alone[k].landing[0])
-        assert batch.touchdown(k) == alone[k].touchdown(0)
-    np.testing.assert_allclose(batch.landing[2], alone[2].landing[0], rtol=0, atol=1e-9)
+    for k in range(4):
+        np.testing.assert_allclose(batch.landing[k], alone[k].landing[0], rtol=0, atol=1e-7)
+        assert batch.stopped_at[k] == pytest.approx(alone[k].stopped_at[0], abs=1e-7)
     assert len({(batch.touchdown(k).north, batch.touchdown(k).east) for k in range(4)}) == 4
     # the rigging and the factors are flown: the same drop, nominal, glides otherwise
     nominal = fly([model] * 4, starts, gp, wind=winds, duration=1200.0)

@@ -19,7 +19,6 @@ code saying which.
 from __future__ import annotations
 
 from collections.abc import Callable
-from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,13 +26,17 @@ import numpy as np
 from ramair.dynamics.eom import S6
 from ramair.dynamics.inputs import ControlSchedule
 from ramair.dynamics.protocol import Dynamics
-from ramair.dynamics.stepping import GROUND, NOT_FINITE, RUNNING, TUMBLING, run_batch
+from ramair.dynamics.stepping import (
+    GROUND,
+    NOT_FINITE,
+    PARALLEL_FROM,
+    RUNNING,
+    TUMBLING,
+    run_batch,
+    run_serial,
+)
 from ramair.environment.wind import Gust, WindProfile, gust_table
 from ramair.errors import InputError
-
-#: Batches smaller than this run the parallel kernel on one thread: waking the pool costs
-#: more than it saves (a controller calls the kernel every control period).
-PARALLEL_FROM = 4
 
 STATUS_TEXT = {
     RUNNING: "ran to the end",
@@ -100,23 +103,6 @@ def _gusts(gusts, n) -> np.ndarray:
     return out
 
 
-@contextmanager
-def _threads(count: int | None):
-    """numba's thread count for the calling thread set to `count` for the block (None: as
-    it is), and put back after it."""
-    if count is None:
-        yield
-        return
-    import numba
-
-    before = numba.get_num_threads()
-    numba.set_num_threads(min(count, before))
-    try:
-        yield
-    finally:
-        numba.set_num_threads(before)
-
-
 def simulate(
     model: Dynamics,
     initial: np.ndarray,
@@ -159,25 +145,24 @@ def simulate(
     def advance(t0, steps, ctrl_t, ctrl_v, nrec):
         """Run the compiled batch `steps` steps from t0; returns its records (n, nrec, size)."""
         rec = np.full((n, nrec, size), np.nan)
-        with _threads(1 if n < PARALLEL_FROM else None):
-            run_batch(
-                model.kind,
-                x,
-                t0,
-                dt,
-                steps,
-                record_every,
-                ctrl_t,
-                ctrl_v,
-                gust_rows,
-                wind_h,
-                wind_v,
-                model.params,
-                model.tables,
-                rec,
-                status,
-                stopped,
-            )
+        (run_serial if n < PARALLEL_FROM else run_batch)(
+            model.kind,
+            x,
+            t0,
+            dt,
+            steps,
+            record_every,
+            ctrl_t,
+            ctrl_v,
+            gust_rows,
+            wind_h,
+            wind_v,
+            model.params,
+            model.tables,
+            rec,
+            status,
+            stopped,
+        )
         return rec
 
     if controller is None:

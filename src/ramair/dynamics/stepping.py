@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from ramair.compiled import keep_cache_current
+from ramair.compiled import into_batch_kernels, keep_cache_current
 from ramair.dynamics.eom import FAST, PA, S6, derivative
 from ramair.dynamics.two_body import S9, WORK, payload_altitude, two_body_derivative
 from ramair.environment.wind import GUST_ONE_MINUS_COSINE
@@ -24,7 +24,7 @@ RUNNING, GROUND, NOT_FINITE, TUMBLING = 0, 1, 2, 3
 TUMBLE_ANGLE = 1.396
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _table_at(times, values, side, t):
     n = times.size
     if t <= times[0]:
@@ -38,7 +38,7 @@ def _table_at(times, values, side, t):
     return values[k, side] * (1.0 - f) + values[k + 1, side] * f
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def wind_at(t, h, gusts, wind_h, wind_v, out_v, out_grad, out_rate):  # pragma: no cover - compiled
     """Air velocity (m/s), its gradient with altitude (the profile's, 1/s) and its rate at a
     fixed point (the gusts', m/s²) at time t (s) and altitude h (m)."""
@@ -85,7 +85,7 @@ def payload_altitude_of(kind, x, prm):  # pragma: no cover - compiled
     return -(x[S6.Z] + dz)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def stop_code(kind, x, prm, reach):  # pragma: no cover - compiled
     """RUNNING, or why a trajectory at state x stops: NOT_FINITE, TUMBLING, GROUND (the
     payload at or below the ground; reach: how far below C a part can hang, m)."""
@@ -101,7 +101,7 @@ def stop_code(kind, x, prm, reach):  # pragma: no cover - compiled
     return RUNNING
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def step_one(
     kind, x, t, dt, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab, kd, ksum, tmp, air, work
 ):  # pragma: no cover - compiled
@@ -141,7 +141,7 @@ def step_one(
         x[i] += dt / 6.0 * ksum[i]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _advance(
     kind, j, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab,
     rec, status, stopped_at,
@@ -189,6 +189,27 @@ def run_batch(
     non-finite state or when it tumbles. Trajectories run in parallel. kind: RIGID or
     TWO_BODY; prm: that model's parameters; tab: AeroTables."""
     for j in prange(states.shape[0]):
+        _advance(
+            kind, j, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm,
+            tab, rec, status, stopped_at,
+        )  # fmt: skip
+
+
+#: Batches smaller than this run the serial kernels (`run_serial`, `flight.run_serial`):
+#: they compile in seconds where the parallel ones take minutes, and waking the pool costs
+#: more than it saves (a controller calls the kernel every control period).
+PARALLEL_FROM = 4
+
+
+@njit(cache=True, error_model="numpy", fastmath=FAST)
+def run_serial(
+    kind, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab,
+    rec, status, stopped_at,
+):  # fmt: skip  # pragma: no cover
+    """`run_batch` one trajectory after another, its body called rather than inlined: for a
+    few trajectories, where compiling in seconds matters more than the parallel batch's
+    speed (`ramair.compiled.BATCH_KERNELS`)."""
+    for j in range(states.shape[0]):
         _advance(
             kind, j, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm,
             tab, rec, status, stopped_at,

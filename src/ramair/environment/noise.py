@@ -11,13 +11,13 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ramair.compiled import keep_cache_current
+from ramair.compiled import into_batch_kernels, keep_cache_current
 
 #: Stream numbers mixed into a drop's seed by the consumers beside the navigation.
 TURBULENCE_STREAM = 1
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _mix(z):  # pragma: no cover - compiled
     z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
     z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
@@ -38,7 +38,7 @@ def normal(seed, k):  # pragma: no cover - compiled
     return np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def normal_pair(seed, k):  # pragma: no cover - compiled
     """Two independent standard normal numbers from the uniforms `normal(seed, k)` takes:
     Box–Muller's cosine (which is `normal(seed, k)`) and its sine — half the logarithms

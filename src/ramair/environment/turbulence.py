@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ramair.compiled import keep_cache_current
+from ramair.compiled import into_batch_kernels, keep_cache_current
 from ramair.environment.noise import TURBULENCE_STREAM, normal, normal_pair, stream_seed
 from ramair.layout import Layout, Slot
 
@@ -62,14 +62,14 @@ def start_turbulence(seed, z):  # pragma: no cover - compiled
     z[TS.DRAWS] = 5.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _lag(z, i, a, n):  # pragma: no cover - compiled
     """One exact step of a unit-variance first-order lag over a = Δt/τ."""
     e = np.exp(-a)
     z[i] = e * z[i] + np.sqrt(-np.expm1(-2.0 * a)) * n
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _cascade(z, i, a, n1, n2):  # pragma: no cover - compiled
     """One exact step over a = Δt/τ of two equal lags in cascade, z1' = (w − z1)/τ,
     z2' = (z1 − z2)/τ, with white noise w of intensity τ (stationary C as above): the
@@ -91,7 +91,7 @@ def _cascade(z, i, a, n1, n2):  # pragma: no cover - compiled
     z[i + 1] = e * (a * z1 + z2) + l21 * n1 + l22 * n2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _table(h, table_h, table_p, c):  # pragma: no cover - compiled
     """Column c of the table at altitude h: linear between its evenly spaced altitudes."""
     n = table_h.size

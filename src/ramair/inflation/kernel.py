@@ -23,7 +23,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ramair.compiled import keep_cache_current
+from ramair.compiled import into_batch_kernels, keep_cache_current
 
 METHOD_CF = 0
 METHOD_ADDED_MASS = 1
@@ -56,7 +56,7 @@ C_S0, C_D0, C_G, C_CF, C_METHOD, C_HOLD, C_STEPS, C_AFTER, C_TMAX, C_H0, C_DH, C
 N_CONST = 12
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _density(table, h0, dh, n, h):
     s = (h - h0) / dh
     if s <= 0.0:
@@ -68,7 +68,7 @@ def _density(table, h0, dh, n, h):
     return table[i] * (1.0 - f) + table[i + 1] * f
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _signature(sig_x, sig_c, x):
     """Normalised C_F/C_F,steady at x = t/ti while inflating; §9.3's 1.5·x³ when no table
     is given. A table ending in a repeated x = 1 jumps there: inflation sees the left value."""
@@ -137,7 +137,7 @@ def _step(y, m, tloc, dt, ti, inflating, base, target, c, sig_x, sig_c, rho_t, k
     return _rates(y, m, tloc + dt, ti, inflating, base, target, c, sig_x, sig_c, rho_t, k1)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _record(rec, n, t, y, force, stage, area):
     if n < rec.shape[0]:
         rec[n, R_T], rec[n, R_V], rec[n, R_TH] = t, y[0], y[1]

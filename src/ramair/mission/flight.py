@@ -19,10 +19,11 @@ from typing import ClassVar
 import numpy as np
 from numba import njit, prange
 
-from ramair.compiled import keep_cache_current
+from ramair.compiled import into_batch_kernels, keep_cache_current
 from ramair.dynamics.eom import FAST, PA, S6
 from ramair.dynamics.stepping import (
     GROUND,
+    PARALLEL_FROM,
     RUNNING,
     payload_altitude_of,
     step_one,
@@ -55,7 +56,7 @@ from ramair.mission.settings import GuidanceSettings
 from ramair.quantities import Quantity, quantity
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _turbulence(x, kd, air, dt, tz, turb_h, turb_p, scale, g):  # pragma: no cover - compiled
     """Step drop x's turbulence over dt and put its gust (NED, m/s) into air[9:12]: along
     the horizontal air-relative path, across it and down, met at the airspeed — both from
@@ -80,7 +81,7 @@ Dynamics = namedtuple("Dynamics", "kind params")
 Records = namedtuple("Records", "states brakes phases status stopped_at landing spiral")
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _fly_one(
     law, kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, lp,
     gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status,
@@ -191,6 +192,23 @@ def run_guided(
         turbulence.scale, turbulence.seed, out.states, out.brakes, out.phases, out.status,
         out.stopped_at, out.landing, out.spiral,
     )  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy", fastmath=FAST)
+def run_serial(
+    law, states, steps, dynamics, tables, winds, guidance, turbulence, out
+):  # pragma: no cover - compiled
+    """`run_guided` one drop after another, the body called rather than inlined: for a few
+    drops (`ramair fly`), where compiling in seconds matters more than the parallel batch's
+    speed (`ramair.compiled.BATCH_KERNELS`)."""
+    for j in range(states.shape[0]):
+        _fly_one(
+            law, dynamics.kind, j, states, steps.dt, steps.nsteps, steps.period, steps.every,
+            winds.gusts, winds.altitude, winds.velocity, dynamics.params, tables,
+            guidance.params, guidance.law_params, guidance.state, turbulence.altitude,
+            turbulence.table, turbulence.scale, turbulence.seed, out.states, out.brakes,
+            out.phases, out.status, out.stopped_at, out.landing, out.spiral,
+        )  # fmt: skip
 
 
 keep_cache_current(globals())
@@ -602,7 +620,7 @@ def fly(
     turb_h, turb_p, turb_scale, turb_seed = _turbulence_inputs(
         turbulence, turbulence_scale, turbulence_seed, n, gps, x, float(first.params[PA.GROUND])
     )
-    run_guided(
+    (run_serial if n < PARALLEL_FROM else run_guided)(
         chosen.compiled,
         x,
         Steps(dt, nsteps, steps, nsteps + 1 if touchdown_only else record_every),

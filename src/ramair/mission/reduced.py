@@ -44,7 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit, prange
 
-from ramair.compiled import keep_cache_current
+from ramair.compiled import into_batch_kernels, keep_cache_current
 from ramair.dynamics.stepping import GROUND, wind_at
 from ramair.environment.turbulence import STATE_SIZE as TURBULENCE_SIZE
 from ramair.environment.turbulence import advance_turbulence, start_turbulence
@@ -86,7 +86,7 @@ STATE_SIZE = 6
 LANDING_SIZE = 6
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _glide(gp, brake):  # pragma: no cover - compiled
     """Airspeed and sink (m/s) of the trimmed glide at symmetric brake `brake` (rad),
     linear between the tabulated brakes, held beyond the glide control's largest."""
@@ -101,7 +101,7 @@ def _glide(gp, brake):  # pragma: no cover - compiled
     return u, w
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _linear(x, xs, ys):  # pragma: no cover - compiled
     """ys at x, linear in the rising xs, held beyond their ends."""
     n = xs.size
@@ -114,7 +114,7 @@ def _linear(x, xs, ys):  # pragma: no cover - compiled
     return ys[k] * (1.0 - f) + ys[k + 1] * f
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _bilinear(x, y, xs, ys, table):  # pragma: no cover - compiled
     """table (xs × ys) at (x, y), bilinear in the rising xs and ys, held beyond their ends."""
     i = min(max(np.searchsorted(xs, x) - 1, 0), xs.size - 2)
@@ -139,7 +139,7 @@ ReducedTables = namedtuple(
 Landings = namedtuple("Landings", "status stopped_at landing spiral")
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _fly_reduced_one(
     law, j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d,
     turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ramair.compiled import keep_cache_current
+from ramair.compiled import into_batch_kernels, keep_cache_current
 from ramair.dynamics.eom import S6, _rotation
 from ramair.environment.noise import normal_pair
 from ramair.mission.gnc.estimator import estimate_wind
@@ -48,7 +48,7 @@ def navigate(x, t, gp, gs, nav):  # pragma: no cover - compiled
     navigate_by(x[S6.X], x[S6.Y], -x[S6.Z], vn, ve, vd, x[S6.PSI], heading_rate(x), t, gp, gs, nav)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def navigate_by(n, e, h, vn, ve, vd, psi, rate, t, gp, gs, nav):  # pragma: no cover
     """`navigate` for any plant: its true position (m north and east of the target,
     altitude m MSL), ground velocity (m/s, NED), heading ψ (rad) and heading rate (rad/s)
@@ -79,7 +79,7 @@ def navigate_by(n, e, h, vn, ve, vd, psi, rate, t, gp, gs, nav):  # pragma: no c
     nav[3], nav[4], nav[5] = gs[GS.FIX_VN], gs[GS.FIX_VE], gs[GS.FIX_VD]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=into_batch_kernels)
 def _take_fix(n, e, h, vn, ve, vd, t, gp, gs):  # pragma: no cover - compiled
     """A GNSS fix arriving at t: the state `latency` s before (extrapolated back at the
     present velocity) plus the receiver's errors, from the drop's own counter-based noise."""
