@@ -34,13 +34,28 @@ def _laws(examples: Path) -> None:
 
 
 def _guided(examples: Path) -> None:
-    # the guided flight kernel (the 6-DOF and the 9-DOF: one kernel), and on the way the
-    # plain batch integrator (the flown turn and flare the guidance is set up from)
+    # the serial guided flight kernel (the 6-DOF and the 9-DOF: one kernel), and on the way
+    # the serial integrator (the flown turn and flare the guidance is set up from)
     from ramair.mission import load_mission
     from ramair.mission.flight import fly, released
 
     r = released(load_mission(examples / "missions" / "small-guided-light-wind.toml"))
     fly(r.model, r.state, r.gp, wind=r.profile, duration=1.0, lp=r.lp)
+
+
+def _batches(examples: Path) -> None:
+    # the parallel kernels a batch of PARALLEL_FROM or more runs: guided and plain
+    import numpy as np
+
+    from ramair.dynamics.integrate import simulate
+    from ramair.dynamics.stepping import PARALLEL_FROM
+    from ramair.mission import load_mission
+    from ramair.mission.flight import fly, released
+
+    r = released(load_mission(examples / "missions" / "small-guided-light-wind.toml"))
+    states = np.stack([r.state] * PARALLEL_FROM)
+    fly(r.model, states, r.gp, wind=r.profile, duration=1.0, lp=r.lp)
+    simulate(r.model, states, 1.0)
 
 
 def _reduced(examples: Path) -> None:
@@ -68,7 +83,8 @@ def _sections(examples: Path) -> None:
 #: What is compiled, in order, and the call that compiles it.
 PARTS: tuple[tuple[str, Callable[[Path], None]], ...] = (
     ("guidance laws", _laws),
-    ("guided flight (6-DOF, 9-DOF) and the batch integrator", _guided),
+    ("guided flight (6-DOF, 9-DOF) and the integrator", _guided),
+    ("batches of drops: the parallel kernels (Monte Carlo)", _batches),
     ("the reduced plant", _reduced),
     ("openings (§9)", _openings),
     ("section panels (§3.2)", _sections),
