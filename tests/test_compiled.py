@@ -120,32 +120,3 @@ def test_only_the_batch_kernels_inline_the_per_drop_bodies():
         assert into_batch_kernels(None, caller(name), None)
     for name in ("run_serial", "_fly_one", "step_one", "derivative"):
         assert not into_batch_kernels(None, caller(name), None)
-
-
-@pytest.mark.parametrize("kind", ["6dof", "9dof"])
-def test_the_serial_and_the_parallel_kernels_step_alike(kind):
-    """A batch of PARALLEL_FROM trajectories (the parallel kernel, bodies inlined) and each
-    flown alone (the serial kernel, bodies called): the same states to rounding, the fused
-    multiply-adds placed apart, over two minutes of a turn with the brakes pulled."""
-    from pathlib import Path
-
-    import numpy as np
-
-    from ramair.dynamics.inputs import ControlSchedule, Ramp
-    from ramair.dynamics.integrate import simulate
-    from ramair.dynamics.protocol import build_model
-    from ramair.dynamics.stepping import PARALLEL_FROM
-    from ramair.system import load_system
-
-    system = load_system(Path(__file__).resolve().parents[1] / "examples/small-36m2.toml")
-    model = build_model(system, kind, 1000.0)
-    x0, _ = model.equilibrium(0.0, 1000.0)
-    starts = np.stack([x0] * PARALLEL_FROM)
-    controls = [
-        ControlSchedule((Ramp(1.0, 2.0, 0.1 * (k + 1), "right"), Ramp(4.0, 2.0, 0.02 * k, "left")))
-        for k in range(PARALLEL_FROM)
-    ]
-    batch = simulate(model, starts, 120.0, controls=controls)
-    for k in range(PARALLEL_FROM):
-        alone = simulate(model, x0, 120.0, controls=controls[k])
-        np.testing.assert_allclose(batch.states[k], alone.states[0], rtol=1e-9, atol=1e-9)

@@ -387,7 +387,9 @@ def test_the_largest_theta_of_a_flare_is_taken_after_the_input(small_model):
 
 
 def test_the_serial_and_parallel_kernels_fly_the_same(small_model):
-    """Batches under PARALLEL_FROM run on one thread: the same states, bit for bit."""
+    """Batches under PARALLEL_FROM run the serial kernel (the bodies called, not inlined):
+    the same states as the parallel kernel's to rounding (its fused multiply-adds fall
+    elsewhere), over a 20 s flare."""
     from ramair.dynamics import eom as E
     from ramair.dynamics.integrate import PARALLEL_FROM
 
@@ -396,4 +398,4 @@ def test_the_serial_and_parallel_kernels_fly_the_same(small_model):
     states[:, E.S6.THETA] += np.radians([0.0, 2.0, 4.0, 6.0, 8.0])
     few = simulate(small_model, states[: PARALLEL_FROM - 1], 20.0, dt=0.02, controls=FLARE)
     many = simulate(small_model, states, 20.0, dt=0.02, controls=FLARE)
-    assert np.array_equal(few.states, many.states[: PARALLEL_FROM - 1])
+    np.testing.assert_allclose(few.states, many.states[: PARALLEL_FROM - 1], rtol=1e-10, atol=1e-10)

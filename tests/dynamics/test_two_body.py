@@ -186,9 +186,9 @@ def test_a_batch_flies_as_its_members_alone(two_body):
     states[:, S9.THETA_R] += np.radians([0.0, 3.0, -3.0, 6.0, 1.0])
     states[:, S9.PSI_R] += np.radians([0.0, 5.0, 0.0, -5.0, 2.0])
     batch = simulate(two_body, states, 15.0, controls=FLARE)
-    for j in (0, 3):
+    for j in (0, 3):  # alone, the serial kernel: the same to rounding
         alone = simulate(two_body, states[j], 15.0, controls=FLARE)
-        assert np.array_equal(alone.states[0], batch.states[j])
+        np.testing.assert_allclose(alone.states[0], batch.states[j], rtol=1e-10, atol=1e-10)
 
 
 def test_the_relative_modes_are_named_by_their_eigenvectors(two_body):

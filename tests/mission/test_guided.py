@@ -404,6 +404,11 @@ def test_a_batch_of_different_drops_flies_each_as_alone(small):
     nominal = fly([model] * 4, starts, gp, wind=winds, duration=1200.0)
     for k in (2, 3):
         assert abs(batch.stopped_at[k] - nominal.stopped_at[k]) > 1.0
+    # asked for, one drop flies the parallel kernel too: then to the last bit
+    assert np.array_equal(
+        fly(model, starts[0], gps[0], wind=winds[0], duration=1200.0, parallel=True).landing[0],
+        batch.landing[0],
+    )
     quick = fly(models, starts, gps, wind=winds, duration=1200.0, touchdown_only=True)
     assert quick.states.shape[1] == 1
     assert np.array_equal(quick.landing, batch.landing)

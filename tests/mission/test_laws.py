@@ -625,3 +625,195 @@ def test_inside_the_dead_band_no_turn_is_asked_and_outside_it_the_gain_times_the
     assert gs[GS.RATE_CMD] == 0.0
     steer(gp, lp, gs, _at(4000.0, 0.0, H0, bearing - 5.0))
     assert gs[GS.RATE_CMD] == pytest.approx(lp[PP.COURSE_GAIN] * math.radians(5.0))
+
+
+# a final direction off the axes, so that north and east parts cannot be swapped unseen
+DIAGONAL = (-0.6, 0.8)  # the final flies south-east, into a wind from the south-east
+
+
+def _aimed_along(gp, direction, phase: float) -> np.ndarray:
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE] = phase
+    gs[GS.FINAL_N], gs[GS.FINAL_E] = direction
+    return gs
+
+
+def _moving(n, e, h, course_n, course_e, air=10.0, wind=(0.0, 0.0)):
+    """A navigation solution at (n, e, h) heading along the unit vector (course_n,
+    course_e) at `air` m/s through the air, in `wind` (m/s)."""
+    nav = _at(n, e, h, 0.0)
+    nav[3], nav[4] = air * course_n + wind[0], air * course_e + wind[1]
+    return nav
+
+
+def test_the_head_wind_on_the_final_is_the_wind_along_its_line(phased):
+    """Loitering at L in a wind of 4 m/s from the direction (−0.6, 0.8) — the final into it
+    along that line: the final needs the glide over the leg into a 4 m/s head wind (north
+    and east parts both counted) and the turn margin; 5 m below that it is in its final,
+    5 m above it loiters on."""
+    from ramair.mission.gnc.glide import glide_height
+    from ramair.mission.gnc.layout import GLIDE_POINTS
+
+    gp, lp, PP = phased
+    fn, fe = DIAGONAL
+    wind = (-4.0 * fn, -4.0 * fe)
+    leg = lp[PP.FINAL_LEG]
+    needed = glide_height(gp, GLIDE_POINTS // 2, 4.0, leg) + gp[GP.SINK] * lp[PP.TURN_MARGIN]
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    for height, phase in ((needed + 5.0, 1), (needed - 5.0, 2)):
+        gs = _aimed_along(gp, DIAGONAL, 1.0)
+        nav = _moving(-leg * fn, -leg * fe, ground + height, fn, fe, wind=wind)
+        steer(gp, lp, gs, nav, *wind)
+        assert (gs[GS.FINAL_N], gs[GS.FINAL_E]) == pytest.approx(DIAGONAL)
+        assert gs[GS.PHASE] == phase, height
+
+
+def test_the_height_the_final_needs_counts_the_turn_toward_the_target(phased):
+    """At L in calm air flying north, away from the target (south): the final needs the
+    half turn at the reachable turn rate as well, at the unbraked sink; 5 m below that it
+    turns in, 5 m above it loiters on."""
+    from ramair.mission.gnc.glide import glide_height
+    from ramair.mission.gnc.layout import GLIDE_POINTS
+
+    gp, lp, PP = phased
+    leg = lp[PP.FINAL_LEG]
+    turn = math.pi / gp[GP.TURN_RATE]
+    needed = glide_height(gp, GLIDE_POINTS // 2, 0.0, leg)
+    needed += gp[GP.SINK] * (turn + lp[PP.TURN_MARGIN])
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    for height, phase in ((needed + 5.0, 1), (needed - 5.0, 2)):
+        gs = _loitering(gp)
+        steer(gp, lp, gs, _at(leg, 0.0, ground + height, 0.0))
+        assert gs[GS.PHASE] == phase, height
+
+
+def test_the_strong_wind_loiter_on_a_diagonal_wind_line(phased):
+    """Loitering 30 m north and 40 m east of L in 8 m/s from (−0.6, 0.8) against 10 m/s
+    through the air: into the wind, turned back toward the wind line through L by
+    atan(cross / half width), cross its distance right of the final direction (−48 m)."""
+    gp, lp, PP = phased
+    fn, fe = DIAGONAL
+    wind = (-8.0 * fn, -8.0 * fe)
+    leg, half = lp[PP.FINAL_LEG], lp[PP.HALF_WIDTH]
+    gs = _aimed_along(gp, DIAGONAL, 1.0)
+    nav = _moving(-leg * fn + 30.0, -leg * fe + 40.0, H0, fn, fe, wind=wind)
+    steer(gp, lp, gs, nav, *wind)
+    cross = -30.0 * fe + 40.0 * fn
+    assert cross == pytest.approx(-48.0)
+    expected = math.atan2(fe, fn) - math.atan2(cross, half)
+    assert math.cos(gs[GS.COURSE_CMD] - expected) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_an_s_turn_leg_on_a_diagonal_final(phased):
+    """Loitering in calm air with the final along (−0.6, 0.8), 40 m past L toward the
+    target and 20 m to its right, on side +1: the leg runs to the right of the final
+    direction, leaning back toward L by atan(40 / half width)."""
+    gp, lp, PP = phased
+    fn, fe = DIAGONAL
+    right = (-fe, fn)
+    leg, half = lp[PP.FINAL_LEG], lp[PP.HALF_WIDTH]
+    gs = _aimed_along(gp, DIAGONAL, 1.0)
+    gs[GS.SIDE] = 1.0
+    n = -leg * fn + 40.0 * fn + 20.0 * right[0]
+    e = -leg * fe + 40.0 * fe + 20.0 * right[1]
+    steer(gp, lp, gs, _moving(n, e, H0, *right))
+    assert gs[GS.SIDE] == 1.0
+    expected = math.atan2(right[1], right[0]) + math.atan2(40.0, half)
+    assert gs[GS.COURSE_CMD] == pytest.approx(expected)
+
+
+def test_near_the_target_the_final_looks_ahead_at_least_30_m(phased):
+    """In its final into a wind along (−0.6, 0.8), 40 m short of the target along the
+    line and 15 m right of it, below the steepest glide's height and above the approach
+    (turn margin 0): the course along the line, turned back onto it by atan(15 / 30 m)
+    — half the 40 m ahead is less than the 30 m the look-ahead keeps."""
+    from ramair.mission.gnc.glide import glide_height
+    from ramair.mission.gnc.layout import GLIDE_POINTS
+
+    gp, lp, PP = phased
+    lp = lp.copy()
+    lp[PP.TURN_MARGIN] = 0.0
+    fn, fe = DIAGONAL
+    wind = (-3.0 * fn, -3.0 * fe)
+    right = (-fe, fn)
+    n, e = -40.0 * fn + 15.0 * right[0], -40.0 * fe + 15.0 * right[1]
+    steepest = glide_height(gp, GLIDE_POINTS - 1, 3.0, math.hypot(n, e))
+    assert steepest > gp[GP.FLARE_HEIGHT] + 2.0
+    height = gp[GP.FLARE_HEIGHT] + 1.0
+    gs = _aimed_along(gp, DIAGONAL, 2.0)
+    nav = _moving(n, e, gp[GP.GROUND] + gp[GP.REACH] + height, fn, fe, wind=wind)
+    steer(gp, lp, gs, nav, *wind)
+    assert gs[GS.PHASE] == 2.0
+    expected = math.atan2(fe, fn) - math.atan2(15.0, 30.0)
+    assert math.cos(gs[GS.COURSE_CMD] - expected) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_the_weave_waits_until_the_canopy_is_aimed_at_the_target(phased):
+    """In its final in calm air 800 m west of the target flying east, with three times the
+    steepest glide's height: aimed, it weaves by MAX_WEAVE; flying north instead (90° off),
+    it first turns toward the target, no weave."""
+    from ramair.mission.gnc.glide import glide_height
+    from ramair.mission.gnc.laws.phased import MAX_WEAVE
+    from ramair.mission.gnc.layout import GLIDE_POINTS
+
+    gp, lp, _ = phased
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    height = 3.0 * glide_height(gp, GLIDE_POINTS - 1, 0.0, 800.0)
+    gs = _start(gp, 0.0, -800.0)
+    gs[GS.PHASE], gs[GS.SIDE] = 2.0, 1.0
+    steer(gp, lp, gs, _at(0.0, -800.0, ground + height, 90.0))
+    assert gs[GS.COURSE_CMD] == pytest.approx(0.5 * math.pi + MAX_WEAVE)
+    gs = _start(gp, 0.0, -800.0)
+    gs[GS.PHASE], gs[GS.SIDE] = 2.0, 1.0
+    steer(gp, lp, gs, _at(0.0, -800.0, ground + height, 0.0))
+    assert gs[GS.COURSE_CMD] == pytest.approx(0.5 * math.pi)
+
+
+def test_the_glide_brakes_by_hand_from_braked_into_a_head_wind(phased):
+    """In its final on its line 800 m north of the target, into a 3 m/s head wind, its
+    brakes at half the glide brake, the actuators made instant: the brakes go to exactly
+    the glide control's deflection — for the distance less the last glide from the
+    approach's start (its height less the dive from the brakes now to none), over the
+    height left above the approach."""
+    from ramair.mission.gnc.glide import glide_brake, glide_height, glide_speed2
+    from ramair.mission.gnc.layout import G0, GLIDE_POINTS
+
+    gp, lp, PP = phased
+    gp = gp.copy()
+    gp[GP.LAG], gp[GP.BRAKE_RATE] = 1e-9, 1e6  # each control period reaches what it asks
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    lo = glide_height(gp, 0, 3.0, 800.0)
+    hi = glide_height(gp, GLIDE_POINTS - 1, 3.0, 800.0)
+    height = 0.5 * (lo + hi)
+    b0 = 0.5 * gp[GP.GLIDE_BRAKE]
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE] = 2.0
+    gs[GS.BRAKE_L] = gs[GS.BRAKE_R] = b0
+    steer(gp, lp, gs, _moving(800.0, 0.0, ground + height, -1.0, 0.0, wind=(3.0, 0.0)), 3.0)
+    release = gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * lp[PP.TURN_MARGIN]
+    dive = 0.5 * (glide_speed2(gp, 0.0) - glide_speed2(gp, b0)) / G0
+    assert dive > 0.0
+    last = (release - dive) * (gp[GP.GLIDE_U] - 3.0) / gp[GP.GLIDE_W]
+    sym = glide_brake(gp, 3.0, 800.0 - last, height - release)
+    assert 0.0 < sym < gp[GP.GLIDE_BRAKE]
+    assert gs[GS.BRAKE_L] == pytest.approx(sym, rel=1e-9)
+    assert gs[GS.BRAKE_R] == pytest.approx(sym, rel=1e-9)
+
+
+def test_in_its_final_the_law_flies_by_the_wind_met_not_the_forecasts(phased):
+    """In its final, 800 m north and 100 m east of the target in calm air met, with a
+    forecast final wind of 5 m/s: the forecast plans the final only before it; in it the
+    calm met decides — the course is the bearing to the target, not onto the line."""
+    from ramair.mission.gnc.glide import glide_height
+    from ramair.mission.gnc.layout import GLIDE_POINTS
+
+    gp, lp, PP = phased
+    lp = lp.copy()
+    lp[PP.FINAL_WIND_KNOWN], lp[PP.FINAL_LAYER] = 1.0, 10.0
+    lp[PP.FINAL_WIND_N], lp[PP.FINAL_WIND_E] = 0.0, 5.0
+    ground = gp[GP.GROUND] + gp[GP.REACH]
+    height = 0.5 * glide_height(gp, GLIDE_POINTS - 1, 0.0, 806.0)
+    gs = _start(gp, 4000.0, 0.0)
+    gs[GS.PHASE] = 2.0
+    steer(gp, lp, gs, _at(800.0, 100.0, ground + height, 180.0))
+    assert gs[GS.COURSE_CMD] == pytest.approx(math.atan2(-100.0, -800.0))

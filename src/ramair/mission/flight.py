@@ -552,6 +552,7 @@ def fly(
     navigation_seed=None,
     guidance_law="phased",
     lp=None,
+    parallel: bool | None = None,
 ) -> GuidedFlight:
     """Fly N guided drops from `initial` (N × state, or one state: positions north-east of
     the target, m) for at most `duration` s, in one compiled call.
@@ -571,7 +572,11 @@ def fly(
     the drop's index).
     guidance_law: the law flown (a name of `ramair.mission.gnc.laws.LAW_NAMES`, or a
     GuidanceLaw); lp: its parameters, one vector or one per drop (default: the law's own
-    from the default `[guidance]`, `law_params`)."""
+    from the default `[guidance]`, `law_params`).
+    parallel: fly the parallel batch kernel (True) or the serial one (False; it compiles in
+    seconds, and flies a drop at half the speed); default: parallel from PARALLEL_FROM
+    drops. The two agree to rounding; a study flies the parallel one always, so that a drop
+    rerun alone is its row to the last bit."""
     from ramair.dynamics.integrate import _gusts
     from ramair.environment.wind import WindProfile
 
@@ -620,7 +625,8 @@ def fly(
     turb_h, turb_p, turb_scale, turb_seed = _turbulence_inputs(
         turbulence, turbulence_scale, turbulence_seed, n, gps, x, float(first.params[PA.GROUND])
     )
-    (run_serial if n < PARALLEL_FROM else run_guided)(
+    parallel = n >= PARALLEL_FROM if parallel is None else bool(parallel)
+    (run_guided if parallel else run_serial)(
         chosen.compiled,
         x,
         Steps(dt, nsteps, steps, nsteps + 1 if touchdown_only else record_every),

@@ -60,7 +60,7 @@ class DynamicsPlant:
         x0[:, S6.X] += offset_n
         x0[:, S6.Y] += offset_e
         gps = np.repeat(release.gp[None], len(draws), axis=0)
-        return fly(models, x0, gps, dt=release.dt, touchdown_only=True, **flown)
+        return fly(models, x0, gps, dt=release.dt, touchdown_only=True, parallel=True, **flown)
 
 
 @dataclass(frozen=True)
