@@ -63,7 +63,9 @@ _IMPORT = re.compile(
 #: inlined body made it run twice as fast (the 6-DOF's 1,000 guided drops 6.9 s of kernel
 #: against 14 s called), but inlining is most of the compile (120 s of `_run_guided`'s). A
 #: kernel of a few drops (`ramair fly`, one trajectory) calls the same bodies instead and
-#: compiles in seconds.
+#: compiles in seconds. The smallest helpers stay `inline="always"` everywhere: each called
+#: one is compiled on its own, and once more for every integer constant it is called with
+#: (numba specialises a call on its literal arguments: `_table(…, 3)`, `normal(seed, 2)`).
 BATCH_KERNELS = frozenset({"_run_guided", "_run_reduced", "run_batch", "open_batch"})
 
 

@@ -128,7 +128,7 @@ AeroTables = namedtuple(
 )
 
 
-@njit(cache=True, inline=into_batch_kernels, fastmath=True)
+@njit(cache=True, inline="always", fastmath=True)
 def _interp1(table, x0, dx, n, x):
     s = (x - x0) / dx
     if s <= 0.0:
@@ -140,7 +140,7 @@ def _interp1(table, x0, dx, n, x):
     return table[i] * (1.0 - f) + table[i + 1] * f
 
 
-@njit(cache=True, inline=into_batch_kernels, fastmath=True)
+@njit(cache=True, inline="always", fastmath=True)
 def _interp2(table, a0, da, na, d0, dd, nd, a, d):
     s = (a - a0) / da
     if s < 0.0:
@@ -161,7 +161,7 @@ def _interp2(table, a0, da, na, d0, dd, nd, a, d):
     ) * f
 
 
-@njit(cache=True, inline=into_batch_kernels, fastmath=True)
+@njit(cache=True, inline="always", fastmath=True)
 def _cross(a0, a1, a2, b0, b1, b2):
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
@@ -180,7 +180,7 @@ def _point_force(q_s, ux, uy, uz, speed, cl, cd):  # pragma: no cover - compiled
     return (q_s * (cl * lx - cd * vx), q_s * (cl * ly - cd * vy), q_s * (cl * lz - cd * vz))
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def _am_row(prm, i, a0, a1, a2, a3, a4, a5):  # pragma: no cover - compiled
     """Row i of the apparent-mass matrix (at the reference density) times a 6-vector."""
     k = PA.AM + 6 * i
@@ -242,7 +242,7 @@ def _canopy_loads(prm, tab, rho, vrx, vry, vrz, p, q, r, brake_l, brake_r):  # p
     return fx, fy, fz, qs_c * b * croll, qs_c * c * cm, qs_c * b * cn
 
 
-@njit(cache=True, inline=into_batch_kernels, fastmath=FAST)
+@njit(cache=True, inline="always", fastmath=FAST)
 def _part_force(prm, tab, rho, ux, uy, uz, payload):  # pragma: no cover - compiled
     """Force (body axes, N) on the lines (payload False) or the payload (True), from the
     part's own air-relative velocity (m/s, body axes)."""
@@ -263,7 +263,7 @@ def _part_force(prm, tab, rho, ux, uy, uz, payload):  # pragma: no cover - compi
     return _point_force(qs, ux, uy, uz, sp, cl_k, cd_k)
 
 
-@njit(cache=True, inline=into_batch_kernels, fastmath=FAST)
+@njit(cache=True, inline="always", fastmath=FAST)
 def _rotation(cph, sph, cth, sth, cps, sps):  # pragma: no cover - compiled
     """R_bn, earth (NED) → body, row-major, from the cosines and sines of 3-2-1 Euler
     angles φ, Θ, ψ."""
@@ -280,7 +280,7 @@ def _rotation(cph, sph, cth, sth, cps, sps):  # pragma: no cover - compiled
     )
 
 
-@njit(cache=True, inline=into_batch_kernels, fastmath=FAST)
+@njit(cache=True, inline="always", fastmath=FAST)
 def _air_acceleration(
     rot, u, v, w, p, q, r, wbx, wby, wbz, wind_grad, wind_rate, out, at
 ):  # pragma: no cover - compiled
@@ -428,7 +428,7 @@ def derivative(
     _euler_rates(cph, sph, cth, sth, p, q, r, out, S6.PHI)
 
 
-@njit(cache=True, inline=into_batch_kernels, fastmath=FAST)
+@njit(cache=True, inline="always", fastmath=FAST)
 def _euler_rates(cph, sph, cth, sth, p, q, r, out, at):  # pragma: no cover - compiled
     """3-2-1 Euler-angle rates (φ̇, Θ̇, ψ̇) of body rates p, q, r (rad/s) into
     out[at : at + 3], from the cosines and sines of φ and Θ."""

@@ -24,7 +24,7 @@ RUNNING, GROUND, NOT_FINITE, TUMBLING = 0, 1, 2, 3
 TUMBLE_ANGLE = 1.396
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def _table_at(times, values, side, t):
     n = times.size
     if t <= times[0]:
@@ -85,7 +85,7 @@ def payload_altitude_of(kind, x, prm):  # pragma: no cover - compiled
     return -(x[S6.Z] + dz)
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def stop_code(kind, x, prm, reach):  # pragma: no cover - compiled
     """RUNNING, or why a trajectory at state x stops: NOT_FINITE, TUMBLING, GROUND (the
     payload at or below the ground; reach: how far below C a part can hang, m)."""

@@ -17,21 +17,21 @@ from ramair.compiled import into_batch_kernels, keep_cache_current
 TURBULENCE_STREAM = 1
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def _mix(z):  # pragma: no cover - compiled
     z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
     z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
     return z ^ (z >> np.uint64(31))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def uniform(seed, k):  # pragma: no cover - compiled
     """A uniform number in (0, 1): splitmix64 of the seed and the counter k."""
     z = _mix(np.uint64(seed) * np.uint64(0x9E3779B97F4A7C15) + np.uint64(k) + np.uint64(1))
     return (float(z >> np.uint64(11)) + 0.5) / 9007199254740992.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def normal(seed, k):  # pragma: no cover - compiled
     """A standard normal number (Box–Muller of the stream's uniforms 2k and 2k + 1)."""
     u1, u2 = uniform(seed, 2 * k), uniform(seed, 2 * k + 1)

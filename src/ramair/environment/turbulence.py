@@ -62,7 +62,7 @@ def start_turbulence(seed, z):  # pragma: no cover - compiled
     z[TS.DRAWS] = 5.0
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def _lag(z, i, a, n):  # pragma: no cover - compiled
     """One exact step of a unit-variance first-order lag over a = Δt/τ."""
     e = np.exp(-a)
@@ -91,7 +91,7 @@ def _cascade(z, i, a, n1, n2):  # pragma: no cover - compiled
     z[i + 1] = e * (a * z1 + z2) + l21 * n1 + l22 * n2
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def _table(h, table_h, table_p, c):  # pragma: no cover - compiled
     """Column c of the table at altitude h: linear between its evenly spaced altitudes."""
     n = table_h.size

@@ -56,7 +56,7 @@ C_S0, C_D0, C_G, C_CF, C_METHOD, C_HOLD, C_STEPS, C_AFTER, C_TMAX, C_H0, C_DH, C
 N_CONST = 12
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def _density(table, h0, dh, n, h):
     s = (h - h0) / dh
     if s <= 0.0:
@@ -68,7 +68,7 @@ def _density(table, h0, dh, n, h):
     return table[i] * (1.0 - f) + table[i + 1] * f
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def _signature(sig_x, sig_c, x):
     """Normalised C_F/C_F,steady at x = t/ti while inflating; §9.3's 1.5·x³ when no table
     is given. A table ending in a repeated x = 1 jumps there: inflation sees the left value."""

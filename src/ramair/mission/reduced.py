@@ -86,7 +86,7 @@ STATE_SIZE = 6
 LANDING_SIZE = 6
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def _glide(gp, brake):  # pragma: no cover - compiled
     """Airspeed and sink (m/s) of the trimmed glide at symmetric brake `brake` (rad),
     linear between the tabulated brakes, held beyond the glide control's largest."""
@@ -101,7 +101,7 @@ def _glide(gp, brake):  # pragma: no cover - compiled
     return u, w
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def _linear(x, xs, ys):  # pragma: no cover - compiled
     """ys at x, linear in the rising xs, held beyond their ends."""
     n = xs.size
@@ -114,7 +114,7 @@ def _linear(x, xs, ys):  # pragma: no cover - compiled
     return ys[k] * (1.0 - f) + ys[k + 1] * f
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def _bilinear(x, y, xs, ys, table):  # pragma: no cover - compiled
     """table (xs × ys) at (x, y), bilinear in the rising xs and ys, held beyond their ends."""
     i = min(max(np.searchsorted(xs, x) - 1, 0), xs.size - 2)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ramair.compiled import into_batch_kernels, keep_cache_current
+from ramair.compiled import keep_cache_current
 from ramair.mission.gnc.glide import air_ratio
 from ramair.mission.gnc.layout import GP, GS
 
@@ -16,7 +16,7 @@ from ramair.mission.gnc.layout import GP, GS
 SPIRAL_MARGIN = 0.85
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def rate_limit(gp, airspeed):  # pragma: no cover - compiled
     """The largest turn rate asked (rad/s): max_rate, and SPIRAL_MARGIN inside §8.3's
     spiral boundary u·r at the airspeed (m/s)."""
@@ -54,7 +54,7 @@ def fly_rate(nav, dt_control, rate, airspeed, sym, gp, gs):  # pragma: no cover
     actuate(dt_control, asym, sym, gp, gs)
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def actuate(dt_control, asym, sym, gp, gs):  # pragma: no cover - compiled
     """Move the brake lines toward the asymmetric deflection `asym` (rad, + pulls the right
     side) on top of the symmetric `sym` (rad), through the actuators' first-order lag and

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ramair.compiled import into_batch_kernels, keep_cache_current
+from ramair.compiled import keep_cache_current
 from ramair.mission.gnc.glide import glide_airspeed
 from ramair.mission.gnc.layout import EST_SIZE, FLARE, FORECAST_POINTS, GP, GS, NAV_TRUE
 
@@ -24,7 +24,7 @@ EST_SETTLE = 6.0
 EST_GATE = 5.0
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def forecast_at(gp, altitude):  # pragma: no cover - compiled
     """The forecast's horizontal wind (m/s, north, east) the guidance was given, at
     `altitude` (m MSL): linear between its tabulated heights, held beyond them."""

@@ -7,17 +7,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ramair.compiled import into_batch_kernels, keep_cache_current
+from ramair.compiled import keep_cache_current
 from ramair.mission.gnc.layout import AIR_POINTS, AIR_STEP, GLIDE_POINTS, GP
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def wrap(a):  # pragma: no cover - compiled
     """An angle (rad) in (−π, π]."""
     return (a + np.pi) % (2.0 * np.pi) - np.pi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def glide_height(gp, k, head_wind, distance):  # pragma: no cover - compiled
     """Height (m) the glide at tabulated brake k loses over `distance` (m) into a head wind
     (m/s)."""
@@ -59,7 +59,7 @@ def glide_speed2(gp, brake):  # pragma: no cover - compiled
     return u * u + w * w
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def air_ratio(gp, altitude):  # pragma: no cover - compiled
     """The glide's true airspeed at `altitude` (m MSL) over its airspeed near the ground
     (AIR_RATIO, linear between the tabulated altitudes; 1 where it is not tabulated)."""
@@ -71,7 +71,7 @@ def air_ratio(gp, altitude):  # pragma: no cover - compiled
     return (1.0 - f) * gp[GP.AIR_RATIO + k] + f * gp[GP.AIR_RATIO + k + 1]
 
 
-@njit(cache=True, inline=into_batch_kernels)
+@njit(cache=True, inline="always")
 def glide_airspeed(gp, brake, altitude):  # pragma: no cover - compiled
     """The horizontal airspeed (m/s) the glide table gives at symmetric deflection `brake`
     (rad; linear between its brakes) at `altitude` (m MSL): GLIDE_U times AIR_RATIO."""
