@@ -66,7 +66,7 @@ _IMPORT = re.compile(
 #: compiles in seconds. The smallest helpers stay `inline="always"` everywhere: each called
 #: one is compiled on its own, and once more for every integer constant it is called with
 #: (numba specialises a call on its literal arguments: `_table(…, 3)`, `normal(seed, 2)`).
-BATCH_KERNELS = frozenset({"_run_guided", "_run_reduced", "run_batch", "open_batch"})
+BATCH_KERNELS = frozenset({"_run_guided", "_run_reduced", "_run_batch", "open_batch"})
 
 
 def into_batch_kernels(expr, caller, callee) -> bool:

@@ -32,6 +32,11 @@ from ramair.dynamics.stepping import (
     PARALLEL_FROM,
     RUNNING,
     TUMBLING,
+    Air,
+    Controls,
+    History,
+    ModelParams,
+    Steps,
     run_batch,
     run_serial,
 )
@@ -146,22 +151,13 @@ def simulate(
         """Run the compiled batch `steps` steps from t0; returns its records (n, nrec, size)."""
         rec = np.full((n, nrec, size), np.nan)
         (run_serial if n < PARALLEL_FROM else run_batch)(
-            model.kind,
             x,
-            t0,
-            dt,
-            steps,
-            record_every,
-            ctrl_t,
-            ctrl_v,
-            gust_rows,
-            wind_h,
-            wind_v,
-            model.params,
+            Steps(t0, dt, steps, record_every),
+            ModelParams(model.kind, model.params),
             model.tables,
-            rec,
-            status,
-            stopped,
+            Controls(ctrl_t, ctrl_v),
+            Air(gust_rows, wind_h, wind_v),
+            History(rec, status, stopped),
         )
         return rec
 

@@ -9,6 +9,8 @@ stop rules read them alike; only the payload's altitude differs.
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 from numba import njit, prange
 
@@ -19,6 +21,24 @@ from ramair.environment.wind import GUST_ONE_MINUS_COSINE
 
 #: The models the kernel flies.
 RIGID, TWO_BODY = 0, 1
+
+# The records the batch kernels take, so that no two arrays of one type can be swapped by
+# position (N trajectories a batch).
+#: The steps: from t0 (s), nsteps of dt (s), a record every `every` steps.
+Steps = namedtuple("Steps", "t0 dt nsteps every")
+#: The model flown: its kernel switch (RIGID, TWO_BODY) and its parameters (that model's
+#: Layout; N × it where each trajectory has its own); its AeroTables go beside it (a record
+#: inside a record does not pass into numba's parallel loop).
+ModelParams = namedtuple("ModelParams", "kind params")
+#: Each trajectory's brakes: the times (N × K, s) and (left, right) values (N × K × 2,
+#: rad) of its piecewise-linear schedule.
+Controls = namedtuple("Controls", "times values")
+#: The air: each trajectory's gusts (N × G × 7) and the wind profile all fly, its
+#: altitudes (K, m MSL) and velocities (K × 3, m/s NED).
+Air = namedtuple("Air", "gusts altitude velocity")
+#: What a batch writes: the records (N × slots × state; [:, 0] the start), each
+#: trajectory's stop status and time (s).
+History = namedtuple("History", "records status stopped_at")
 RUNNING, GROUND, NOT_FINITE, TUMBLING = 0, 1, 2, 3
 #: |Θ|, |φ| of the canopy (or |θ_r| of the payload to it) beyond which a run tumbles, rad.
 TUMBLE_ANGLE = 1.396
@@ -180,19 +200,31 @@ def _advance(
 
 
 @njit(cache=True, parallel=True, error_model="numpy", fastmath=FAST)
-def run_batch(
+def _run_batch(
     kind, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab,
     rec, status, stopped_at,
 ):  # fmt: skip  # pragma: no cover
-    """Advance every running trajectory `nsteps` steps; record every `every` steps into
-    rec[:, 1:] (rec[:, 0] holds the start); stop a trajectory on the ground, on a
-    non-finite state or when it tumbles. Trajectories run in parallel. kind: RIGID or
-    TWO_BODY; prm: that model's parameters; tab: AeroTables."""
+    """run_batch's parallel loop, over the records' arrays (unpacked inside a parallel
+    loop, a record's arrays lost their writes: `flight._run_guided`)."""
     for j in prange(states.shape[0]):
         _advance(
             kind, j, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm,
             tab, rec, status, stopped_at,
         )  # fmt: skip
+
+
+@njit(cache=True)
+def run_batch(states, steps, dynamics, tables, controls, air, out):  # pragma: no cover
+    """Advance every running trajectory of `states` (N × the model's state) steps.nsteps
+    steps (`Steps`) of the model `dynamics` (`ModelParams`; its AeroTables `tables`) under
+    its brake schedule (`Controls`) in `air` (`Air`); record every steps.every steps into
+    out.records[:, 1:] (`History`; [:, 0] holds the start); stop a trajectory on the
+    ground, on a non-finite state or when it tumbles. Trajectories run in parallel."""
+    _run_batch(
+        dynamics.kind, states, steps.t0, steps.dt, steps.nsteps, steps.every, controls.times,
+        controls.values, air.gusts, air.altitude, air.velocity, dynamics.params, tables,
+        out.records, out.status, out.stopped_at,
+    )  # fmt: skip
 
 
 #: Batches smaller than this run the serial kernels (`run_serial`, `flight.run_serial`):
@@ -202,17 +234,15 @@ PARALLEL_FROM = 4
 
 
 @njit(cache=True, error_model="numpy", fastmath=FAST)
-def run_serial(
-    kind, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm, tab,
-    rec, status, stopped_at,
-):  # fmt: skip  # pragma: no cover
+def run_serial(states, steps, dynamics, tables, controls, air, out):  # pragma: no cover
     """`run_batch` one trajectory after another, its body called rather than inlined: for a
     few trajectories, where compiling in seconds matters more than the parallel batch's
     speed (`ramair.compiled.BATCH_KERNELS`)."""
     for j in range(states.shape[0]):
         _advance(
-            kind, j, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm,
-            tab, rec, status, stopped_at,
+            dynamics.kind, j, states, steps.t0, steps.dt, steps.nsteps, steps.every,
+            controls.times, controls.values, air.gusts, air.altitude, air.velocity,
+            dynamics.params, tables, out.records, out.status, out.stopped_at,
         )  # fmt: skip
 
 

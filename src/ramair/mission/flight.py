@@ -25,6 +25,7 @@ from ramair.dynamics.stepping import (
     GROUND,
     PARALLEL_FROM,
     RUNNING,
+    ModelParams,
     payload_altitude_of,
     step_one,
     stop_code,
@@ -71,10 +72,6 @@ def _turbulence(x, kd, air, dt, tz, turb_h, turb_p, scale, g):  # pragma: no cov
     air[11] = g[2]
 
 
-#: The dynamics a batch flies: the model's kernel switch (`stepping.RIGID`, `TWO_BODY`) and
-#: each drop's parameters (N × its Layout); its AeroTables go beside it (a record inside a
-#: record does not pass into numba's parallel loop).
-Dynamics = namedtuple("Dynamics", "kind params")
 #: What a batch writes: the records (N × slots × state, × 2 brakes, phases), each drop's
 #: stop status, its stop time (s), its state at touchdown and its time past the spiral
 #: boundary (N × 2: in all, the longest spell).
@@ -178,7 +175,7 @@ def run_guided(
 ):  # pragma: no cover - compiled
     """Fly every drop of `states` (N × the model's state) up to steps.nsteps steps of
     steps.dt s, guided by `law` (a compiled guidance law, LAW_SIGNATURE:
-    `ramair.mission.gnc.laws`), each with its own dynamics parameters (`Dynamics`; the
+    `ramair.mission.gnc.laws`), each with its own dynamics parameters (`stepping.ModelParams`; the
     model's AeroTables `tables`), air
     (`Winds`), guidance parameters, law parameters and guidance state (`Guidance`) and
     turbulence (`Turbulence`), the law setting the brakes every steps.period steps; into
@@ -630,7 +627,7 @@ def fly(
         chosen.compiled,
         x,
         Steps(dt, nsteps, steps, nsteps + 1 if touchdown_only else record_every),
-        Dynamics(first.kind, prm),
+        ModelParams(first.kind, prm),
         first.tables,
         Winds(_gusts(gusts, n), wind_h, wind_v),
         Guidance(gps, lps, gstate),
