@@ -213,6 +213,23 @@ def _run_batch(
         )  # fmt: skip
 
 
+@njit(cache=True, error_model="numpy", fastmath=FAST)
+def _run_serial(kind, states, *rest):  # pragma: no cover - compiled
+    """_run_batch's loop one trajectory after another, on _run_batch's arguments."""
+    for j in range(states.shape[0]):
+        _advance(kind, j, states, *rest)
+
+
+@njit(cache=True)
+def _arguments(states, steps, dynamics, tables, controls, air, out):  # pragma: no cover
+    """The records' arrays, in the order `_run_batch` and `_run_serial` take them."""
+    return (
+        dynamics.kind, states, steps.t0, steps.dt, steps.nsteps, steps.every, controls.times,
+        controls.values, air.gusts, air.altitude, air.velocity, dynamics.params, tables,
+        out.records, out.status, out.stopped_at,
+    )  # fmt: skip
+
+
 @njit(cache=True)
 def run_batch(states, steps, dynamics, tables, controls, air, out):  # pragma: no cover
     """Advance every running trajectory of `states` (N × the model's state) steps.nsteps
@@ -220,11 +237,7 @@ def run_batch(states, steps, dynamics, tables, controls, air, out):  # pragma: n
     its brake schedule (`Controls`) in `air` (`Air`); record every steps.every steps into
     out.records[:, 1:] (`History`; [:, 0] holds the start); stop a trajectory on the
     ground, on a non-finite state or when it tumbles. Trajectories run in parallel."""
-    _run_batch(
-        dynamics.kind, states, steps.t0, steps.dt, steps.nsteps, steps.every, controls.times,
-        controls.values, air.gusts, air.altitude, air.velocity, dynamics.params, tables,
-        out.records, out.status, out.stopped_at,
-    )  # fmt: skip
+    _run_batch(*_arguments(states, steps, dynamics, tables, controls, air, out))
 
 
 #: Batches smaller than this run the serial kernels (`run_serial`, `flight.run_serial`):
@@ -233,17 +246,12 @@ def run_batch(states, steps, dynamics, tables, controls, air, out):  # pragma: n
 PARALLEL_FROM = 4
 
 
-@njit(cache=True, error_model="numpy", fastmath=FAST)
+@njit(cache=True)
 def run_serial(states, steps, dynamics, tables, controls, air, out):  # pragma: no cover
     """`run_batch` one trajectory after another, its body called rather than inlined: for a
     few trajectories, where compiling in seconds matters more than the parallel batch's
     speed (`ramair.compiled.BATCH_KERNELS`)."""
-    for j in range(states.shape[0]):
-        _advance(
-            dynamics.kind, j, states, steps.t0, steps.dt, steps.nsteps, steps.every,
-            controls.times, controls.values, air.gusts, air.altitude, air.velocity,
-            dynamics.params, tables, out.records, out.status, out.stopped_at,
-        )  # fmt: skip
+    _run_serial(*_arguments(states, steps, dynamics, tables, controls, air, out))
 
 
 # numba keys its cache by this file alone; this keys it by every source of compiled code

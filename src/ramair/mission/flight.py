@@ -84,8 +84,9 @@ def _fly_one(
     gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status,
     stopped_at, landing, spiral,
 ):  # fmt: skip  # pragma: no cover - compiled
-    """Drop j of a batch (run_guided's body, inlined into its parallel loop: called, the
-    body flew the 6-DOF 1.65× slower), flown by the guidance law `law` (LAW_SIGNATURE)."""
+    """Drop j of a batch, flown by the guidance law `law` (LAW_SIGNATURE): run_guided's body,
+    inlined into its parallel loop (`compiled.into_batch_kernels`), called by the serial
+    kernel."""
     n = states.shape[1]
     x = states[j].copy()
     prev = x.copy()
