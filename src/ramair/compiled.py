@@ -31,6 +31,7 @@ from pathlib import Path
 SOURCES = (
     "ramair.aero.section",
     "ramair.dynamics.eom",
+    "ramair.dynamics.kinds",
     "ramair.layout",
     "ramair.dynamics.stepping",
     "ramair.dynamics.two_body",
@@ -66,7 +67,11 @@ _IMPORT = re.compile(
 #: compiles in seconds. The smallest helpers stay `inline="always"` everywhere: each called
 #: one is compiled on its own, and once more for every integer constant it is called with
 #: (numba specialises a call on its literal arguments: `_table(…, 3)`, `normal(seed, 2)`).
-BATCH_KERNELS = frozenset({"_run_guided", "_run_reduced", "_run_batch", "open_batch"})
+#: `_batch_derivative` is the 6-DOF's derivative as those kernels take it
+#: (`ramair.dynamics.kinds`).
+BATCH_KERNELS = frozenset(
+    {"_run_guided", "_run_reduced", "_run_batch", "open_batch", "_batch_derivative"}
+)
 
 
 def into_batch_kernels(expr, caller, callee) -> bool:

@@ -12,6 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ramair.mission.dispersion import TURBULENCE_LEVELS, Dispersion
+from ramair.mission.gnc.laws import law
 from ramair.mission.mission import DEPLOYMENT_KEYS, TOP_KEYS
 from ramair.mission.settings import CONTROL_KEYS, LAWS, GuidanceSettings
 from tests.fuzz import strategies as s
@@ -28,6 +29,7 @@ MISSION_SCHEMA: dict[tuple, list[str]] = {
     ("guidance",): [
         "law",
         *(key for _, key, *_ in GuidanceSettings.LIMITS if key not in CONTROL_KEYS),
+        *(d.key for name in LAWS for d in law(name).settings),  # each law's own
     ],
     ("control",): sorted(CONTROL_KEYS),
     ("navigation",): ["source", *(key for _, key, *_ in GuidanceSettings.NAVIGATION)],

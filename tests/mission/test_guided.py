@@ -287,7 +287,7 @@ def test_the_approach_is_flown_steady_and_unbraked(small):
     brakes, phases = f.brakes[0][f.valid[0]], f.phases[0][f.valid[0]]
     reach = model.payload_offset[2]
     height = -s[:, S6.Z] - reach
-    top = gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * GuidanceSettings().turn_margin
+    top = gp[GP.FLARE_HEIGHT] + gp[GP.SINK] * GuidanceSettings().law_setting("turn_margin")
     final = phases == 2
     approach = final & (height <= top)
     start = t[np.argmax(approach)]

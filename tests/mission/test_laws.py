@@ -33,7 +33,9 @@ from ramair.system import load_system
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 H0 = 3000.0
 #: The course law's tests fly the oracle: what they check is the law's decisions.
-COURSE = GuidanceSettings(law="course", course=math.radians(90.0), navigation="true")
+COURSE = GuidanceSettings(
+    law="course", law_settings={"course": math.radians(90.0)}, navigation="true"
+)
 
 
 @pytest.fixture(scope="module")
@@ -140,10 +142,32 @@ def test_a_mission_file_sets_the_course():
     """`[guidance] law = "course"` with `course_deg` reads from a mission's tables, in
     degrees; out of 0–360 it is refused naming the key."""
     s = GuidanceSettings.from_tables({"law": "course", "course_deg": 270.0}, {})
-    assert s.law == "course" and s.course == pytest.approx(math.radians(270.0))
+    assert s.law == "course" and s.law_setting("course") == pytest.approx(math.radians(270.0))
     with pytest.raises(InputError, match=r"guidance\.course_deg"):
         GuidanceSettings.from_tables({"law": "course", "course_deg": 400.0}, {})
-    assert replace(s, course=None).course is None
+    assert replace(s, law_settings={}).law_setting("course") is None
+
+
+def test_each_law_reads_its_own_settings_and_refuses_another_laws():
+    """A law's own `[guidance]` keys (its LawSettings) are read for it alone: the phased
+    law's defaults when the file leaves them out, the file's in SI; the course law's key
+    under the phased law, or the phased law's under homing, is refused naming the key and
+    the law that reads it; a setting the law does not declare is refused by name."""
+    s = GuidanceSettings.from_tables({"turn_margin_s": 12.0, "final_leg_m": 400.0}, {})
+    assert (s.law_setting("turn_margin"), s.law_setting("final_leg")) == (12.0, 400.0)
+    assert GuidanceSettings().law_setting("calm_wind") == 0.5
+    assert GuidanceSettings().law_setting("half_width") is None
+    with pytest.raises(InputError, match=r"guidance\.course_deg.*the law course does"):
+        GuidanceSettings.from_tables({"course_deg": 90.0}, {})
+    with pytest.raises(InputError, match=r"guidance\.turn_margin_s.*the law phased does"):
+        GuidanceSettings.from_tables({"law": "homing", "turn_margin_s": 8.0}, {})
+    with pytest.raises(InputError, match=r"guidance\.final_leg_m"):
+        GuidanceSettings.from_tables({"final_leg_m": 1.0}, {})
+    with pytest.raises(InputError, match=r"takes no such setting"):
+        GuidanceSettings(law="homing").law_setting("final_leg")
+    with pytest.raises(InputError, match=r"takes no such setting"):
+        GuidanceSettings().with_law_settings(course=1.0)
+    assert GuidanceSettings().with_law_settings(final_leg=300.0).law_setting("final_leg") == 300.0
 
 
 # --- the phased law's decisions -------------------------------------------------------------
@@ -384,8 +408,7 @@ def test_the_phased_parameters_by_default_and_from_a_forecast(small):
     half width the turn's diameter at the rate reached; with a forecast wind linear in
     height, the final's wind is its mean over the final's layer (the leg at the unbraked
     slope) and the near wind its mean over the next layer up: both by hand."""
-    from ramair.mission.gnc.laws.phased import NEAR, PP
-    from ramair.mission.settings import FINAL_TIME
+    from ramair.mission.gnc.laws.phased import FINAL_TIME, NEAR, PP
 
     model, _, _ = small
     gp = guidance_params(model, ORACLE, 0.0)
@@ -394,7 +417,7 @@ def test_the_phased_parameters_by_default_and_from_a_forecast(small):
     assert lp[PP.FINAL_LEG] == pytest.approx(FINAL_TIME * u0)
     assert lp[PP.HALF_WIDTH] == pytest.approx(2.0 * u0 / rate)
     assert lp[PP.FINAL_WIND_KNOWN] == 0.0
-    chosen = replace(ORACLE, final_leg=600.0, half_width=90.0)
+    chosen = ORACLE.with_law_settings(final_leg=600.0, half_width=90.0)
     lp = law_params("phased", chosen, gp)
     assert (lp[PP.FINAL_LEG], lp[PP.HALF_WIDTH]) == (600.0, 90.0)
     assert lp[PP.DEAD_BAND] == ORACLE.dead_band and lp[PP.COURSE_GAIN] == ORACLE.course_gain

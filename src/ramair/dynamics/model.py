@@ -24,7 +24,7 @@ from ramair.dynamics.eom import (
     AeroTables,
     derivative,
 )
-from ramair.dynamics.stepping import RIGID, TWO_BODY
+from ramair.dynamics.kinds import RIGID, TWO_BODY, Rigid, TwoBody
 from ramair.dynamics.two_body import (
     P9,
     S9,
@@ -411,7 +411,7 @@ class DynamicsModel(_Model):
     """The rigid 6-DOF: canopy, lines and payload as one body (eom.py)."""
 
     name: ClassVar[str] = "6dof"
-    kind: ClassVar[int] = RIGID
+    kind: ClassVar[Rigid] = RIGID
     state_layout: ClassVar[Layout] = RIGID_STATE
     param_layout: ClassVar[Layout] = RIGID_PARAMS
 
@@ -544,7 +544,7 @@ class TwoBodyModel(_Model):
     With a stiff joint it is the 6-DOF with the payload's own inertia added."""
 
     name: ClassVar[str] = "9dof"
-    kind: ClassVar[int] = TWO_BODY
+    kind: ClassVar[TwoBody] = TWO_BODY
     state_layout: ClassVar[Layout] = TWO_BODY_STATE
     param_layout: ClassVar[Layout] = TWO_BODY_PARAMS
     joint: JointProperties | None = field(default=None, repr=False)

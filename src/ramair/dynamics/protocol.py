@@ -29,7 +29,7 @@ class Dynamics(Protocol):
     """A dynamics model as everything downstream uses it."""
 
     name: ClassVar[str]  # "6dof" or "9dof"
-    kind: ClassVar[int]  # the compiled kernel's switch (`stepping.RIGID`, `TWO_BODY`)
+    kind: ClassVar[tuple]  # the compiled kernels' model, by type (`ramair.dynamics.kinds`)
     state_layout: ClassVar[Layout]
     param_layout: ClassVar[Layout]
     system: System

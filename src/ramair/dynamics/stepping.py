@@ -1,9 +1,10 @@
 """Compiled fixed-step integration of N trajectories of any dynamics model (the Python side
 is `ramair.dynamics.integrate`).
 
-One kernel serves every model: `kind` says which state derivative a stage calls (RIGID, the
-6-DOF of `eom`, inlined; TWO_BODY, the 9-DOF of `two_body`), and the state's length comes
-from the arrays. The canopy's twelve states lead every model's state (CANOPY_STATE), so the
+One kernel serves every model: its `kind` (`ramair.dynamics.kinds`: RIGID, the 6-DOF of
+`eom`; TWO_BODY, the 9-DOF of `two_body`) is a type, so numba compiles the kernel once per
+model with that model's derivative alone in it, and the state's length comes from the
+arrays. The canopy's twelve states lead every model's state (CANOPY_STATE), so the
 stop rules read them alike; only the payload's altitude differs.
 """
 
@@ -15,18 +16,17 @@ import numpy as np
 from numba import njit, prange
 
 from ramair.compiled import into_batch_kernels, keep_cache_current
-from ramair.dynamics.eom import FAST, PA, S6, derivative
-from ramair.dynamics.two_body import S9, WORK, payload_altitude, two_body_derivative
+from ramair.dynamics.eom import FAST, PA, S6
+from ramair.dynamics.kinds import in_batch, payload_altitude_of, payload_tumbles
+from ramair.dynamics.kinds import state_derivative as model_derivative
+from ramair.dynamics.two_body import WORK
 from ramair.environment.wind import GUST_ONE_MINUS_COSINE
-
-#: The models the kernel flies.
-RIGID, TWO_BODY = 0, 1
 
 # The records the batch kernels take, so that no two arrays of one type can be swapped by
 # position (N trajectories a batch).
 #: The steps: from t0 (s), nsteps of dt (s), a record every `every` steps.
 Steps = namedtuple("Steps", "t0 dt nsteps every")
-#: The model flown: its kernel switch (RIGID, TWO_BODY) and its parameters (that model's
+#: The model flown: its kind (`kinds.RIGID`, `kinds.TWO_BODY`) and its parameters (that model's
 #: Layout; N × it where each trajectory has its own); its AeroTables go beside it (a record
 #: inside a record does not pass into numba's parallel loop).
 ModelParams = namedtuple("ModelParams", "kind params")
@@ -96,15 +96,6 @@ def wind_at(t, h, gusts, wind_h, wind_v, out_v, out_grad, out_rate):  # pragma: 
             out_rate[i] += rate * gusts[g, 4 + i]
 
 
-@njit(cache=True)
-def payload_altitude_of(kind, x, prm):  # pragma: no cover - compiled
-    if kind == TWO_BODY:
-        return payload_altitude(x, prm)
-    cph, cth, sth = np.cos(x[S6.PHI]), np.cos(x[S6.THETA]), np.sin(x[S6.THETA])
-    dz = -sth * prm[PA.RPX] + cph * cth * prm[PA.RPZ]  # earth z of the payload relative to C
-    return -(x[S6.Z] + dz)
-
-
 @njit(cache=True, inline="always")
 def stop_code(kind, x, prm, reach):  # pragma: no cover - compiled
     """RUNNING, or why a trajectory at state x stops: NOT_FINITE, TUMBLING, GROUND (the
@@ -114,7 +105,7 @@ def stop_code(kind, x, prm, reach):  # pragma: no cover - compiled
             return NOT_FINITE
     if abs(x[S6.THETA]) > TUMBLE_ANGLE or abs(x[S6.PHI]) > TUMBLE_ANGLE:
         return TUMBLING
-    if kind == TWO_BODY and abs(x[S9.THETA_R]) > TUMBLE_ANGLE:
+    if payload_tumbles(kind, x, TUMBLE_ANGLE):
         return TUMBLING
     if -x[S6.Z] - reach < prm[PA.GROUND] and payload_altitude_of(kind, x, prm) < prm[PA.GROUND]:
         return GROUND
@@ -148,10 +139,7 @@ def step_one(
         wv[0] += air[9]
         wv[1] += air[10]
         wv[2] += air[11]
-        if kind == RIGID:
-            derivative(tmp, bl, br, wv, wg, wr, prm, tab, kd, work)
-        else:
-            two_body_derivative(tmp, bl, br, wv, wg, wr, prm, tab, kd, work)
+        model_derivative(kind, tmp, bl, br, wv, wg, wr, prm, tab, kd, work)
         weight = 1.0 if stage == 0 or stage == 3 else 2.0
         reach = dt if stage == 2 else h2
         for i in range(n):
@@ -206,6 +194,7 @@ def _run_batch(
 ):  # fmt: skip  # pragma: no cover
     """run_batch's parallel loop, over the records' arrays (unpacked inside a parallel
     loop, a record's arrays lost their writes: `flight._run_guided`)."""
+    kind = in_batch(kind)
     for j in prange(states.shape[0]):
         _advance(
             kind, j, states, t0, dt, nsteps, every, ctrl_t, ctrl_v, gusts, wind_h, wind_v, prm,
@@ -213,16 +202,9 @@ def _run_batch(
         )  # fmt: skip
 
 
-@njit(cache=True, error_model="numpy", fastmath=FAST)
-def _run_serial(kind, states, *rest):  # pragma: no cover - compiled
-    """_run_batch's loop one trajectory after another, on _run_batch's arguments."""
-    for j in range(states.shape[0]):
-        _advance(kind, j, states, *rest)
-
-
 @njit(cache=True)
 def _arguments(states, steps, dynamics, tables, controls, air, out):  # pragma: no cover
-    """The records' arrays, in the order `_run_batch` and `_run_serial` take them."""
+    """The records' arrays, in the order `_run_batch` takes them."""
     return (
         dynamics.kind, states, steps.t0, steps.dt, steps.nsteps, steps.every, controls.times,
         controls.values, air.gusts, air.altitude, air.velocity, dynamics.params, tables,
@@ -246,12 +228,18 @@ def run_batch(states, steps, dynamics, tables, controls, air, out):  # pragma: n
 PARALLEL_FROM = 4
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath=FAST)
 def run_serial(states, steps, dynamics, tables, controls, air, out):  # pragma: no cover
     """`run_batch` one trajectory after another, its body called rather than inlined: for a
     few trajectories, where compiling in seconds matters more than the parallel batch's
-    speed (`ramair.compiled.BATCH_KERNELS`)."""
-    _run_serial(*_arguments(states, steps, dynamics, tables, controls, air, out))
+    speed (`ramair.compiled.BATCH_KERNELS`). The records unpacked here, not through
+    `_arguments`: each function between costs the first run a second of compiling."""
+    for j in range(states.shape[0]):
+        _advance(
+            dynamics.kind, j, states, steps.t0, steps.dt, steps.nsteps, steps.every,
+            controls.times, controls.values, air.gusts, air.altitude, air.velocity,
+            dynamics.params, tables, out.records, out.status, out.stopped_at,
+        )  # fmt: skip
 
 
 # numba keys its cache by this file alone; this keys it by every source of compiled code

@@ -21,12 +21,12 @@ from numba import njit, prange
 
 from ramair.compiled import into_batch_kernels, keep_cache_current
 from ramair.dynamics.eom import FAST, PA, S6
+from ramair.dynamics.kinds import in_batch, payload_altitude_of
 from ramair.dynamics.stepping import (
     GROUND,
     PARALLEL_FROM,
     RUNNING,
     ModelParams,
-    payload_altitude_of,
     step_one,
     stop_code,
     wind_at,
@@ -162,6 +162,7 @@ def _run_guided(
 ):  # fmt: skip  # pragma: no cover
     """run_guided's parallel loop, over the records' arrays: unpacked inside a parallel
     loop, a record's arrays lost the drops' status."""
+    kind = in_batch(kind)
     for j in prange(states.shape[0]):
         _fly_one(
             law, kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp,

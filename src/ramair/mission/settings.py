@@ -27,19 +27,16 @@ LAWS = LAW_NAMES
 #: the true state and the true wind at the canopy — an oracle, said so in every output.
 NAVIGATION_SOURCES = ("gps", "true")
 
-#: The final leg's default length in seconds of the unbraked glide (s): long enough for the
-#: glide control's brakes to move the landing by more than an S-turn's quantum of height.
-FINAL_TIME = 45.0
-
 
 @dataclass(frozen=True)
 class GuidanceSettings:
     """The `[guidance]` and `[control]` tables of a mission (SI, angles in rad); what is
-    left out is worked out for the system (`guidance_params`)."""
+    left out is worked out for the system (`guidance_params`). law_settings: the values
+    of the keys the law alone reads (its `LawSetting`s; a mapping or (name, value) pairs),
+    asked for by `law_setting`."""
 
     law: str = "phased"  # LAWS
-    final_leg: float | None = None  # default: FINAL_TIME of the unbraked glide's airspeed
-    half_width: float | None = None  # default: two turn radii (`guidance_params`)
+    law_settings: tuple = ()
     flare_height: float | None = None  # default: the system's flare response
     dead_band: float = math.radians(2.0)
     course_gain: float = 0.5
@@ -52,10 +49,7 @@ class GuidanceSettings:
     brake_rate: float = math.radians(40.0)
     lag: float = 0.2
     flare_brake: float | None = None  # default: full brakes
-    turn_margin: float = 8.0
-    calm_wind: float = 0.5
     glide_brake: float = 0.5  # of full brakes: the final's glide control's range
-    course: float | None = None  # rad: the law "course"'s ground course (it needs one)
     # [navigation]: "gps" (GNSS fixes and the onboard wind estimator, the default) or
     # "true" (the oracle: the true state and the true wind at the canopy). The GNSS model's
     # defaults are a single-frequency receiver of the u-blox M8 class (docs/guidance.md)
@@ -78,10 +72,9 @@ class GuidanceSettings:
     est_noise: float = 0.5  # m/s
     seed: int = 0
 
-    #: (field, file key, low, high, unit): the file's limits.
+    #: (field, file key, low, high, unit): the file's limits (the keys every law may read;
+    #: a law's own are its `settings`).
     LIMITS: ClassVar[tuple] = (
-        ("final_leg", "final_leg_m", 20.0, 5000.0, "m"),
-        ("half_width", "half_width_m", 10.0, 5000.0, "m"),
         ("flare_height", "flare_height_m", 0.0, 200.0, "m"),
         ("dead_band", "dead_band_deg", 0.0, 45.0, "deg"),
         ("course_gain", "course_gain", 0.01, 10.0, "1/s"),
@@ -94,13 +87,10 @@ class GuidanceSettings:
         ("brake_rate", "brake_rate_deg_s", 1.0, 1000.0, "deg/s"),
         ("lag", "lag_s", 0.0, 10.0, "s"),
         ("flare_brake", "flare_brake_deg", 0.0, 120.0, "deg"),
-        ("turn_margin", "turn_margin_s", 0.0, 120.0, "s"),
-        ("calm_wind", "calm_wind_m_s", 0.0, 20.0, "m/s"),
         ("glide_brake", "glide_brake_fraction", 0.0, 1.0, ""),
-        ("course", "course_deg", 0.0, 360.0, "deg"),
     )
     DEGREES: ClassVar[frozenset] = frozenset(
-        {"dead_band", "max_rate", "max_asym", "brake_rate", "flare_brake", "course"}
+        {"dead_band", "max_rate", "max_asym", "brake_rate", "flare_brake"}
     )
 
     #: The `[navigation]` table: (field, key, low, high, unit), beside `source`.
@@ -122,20 +112,48 @@ class GuidanceSettings:
         ("seed", "seed", 0, 2**31 - 1, ""),
     )
 
+    def __post_init__(self):
+        pairs = self.law_settings
+        pairs = pairs.items() if isinstance(pairs, dict) else pairs
+        object.__setattr__(self, "law_settings", tuple(sorted((str(k), v) for k, v in pairs)))
+
+    def law_setting(self, name: str):
+        """The value of the law's own setting `name`: the file's, else the law's default
+        (None: the law works one out). A name the law does not declare is refused."""
+        from ramair.mission.gnc.laws import law
+
+        declared = law(self.law).setting(name)
+        return dict(self.law_settings).get(name, declared.default)
+
+    def with_law_settings(self, **values) -> GuidanceSettings:
+        """These settings with the law's own settings `values` (SI) set, each checked to be
+        one the law declares."""
+        from ramair.mission.gnc.laws import law
+
+        for name in values:
+            law(self.law).setting(name)
+        return replace(self, law_settings={**dict(self.law_settings), **values})
+
     @classmethod
     def from_tables(
         cls, guidance: dict, control: dict, navigation: dict | None = None
     ) -> GuidanceSettings:
         """Settings from a mission's `[guidance]` and `[control]` tables (keys as LIMITS
         name them: CONTROL_KEYS in [control], the rest in [guidance])."""
+        from ramair.mission.gnc.laws import law as law_of
+
         keys = {key: (name, low, high, unit) for name, key, low, high, unit in cls.LIMITS}
         values = {}
+        law = cls.law
         if isinstance(guidance, dict) and "law" in guidance:
             guidance = dict(guidance)  # a copy: `law` is taken out of it
             law = guidance.pop("law")
             if law not in LAWS:
                 raise InputError("guidance.law", law, f"must be one of {', '.join(LAWS)}")
             values["law"] = law
+        if isinstance(guidance, dict):
+            guidance = dict(guidance)  # a copy: the law's own keys are taken out of it
+            values["law_settings"] = cls._law_values(law_of(law), guidance)
         for where, table, allowed in (
             ("guidance", guidance, set(keys) - CONTROL_KEYS),
             ("control", control, CONTROL_KEYS),
@@ -169,6 +187,27 @@ class GuidanceSettings:
                 "control.period_s", period, f"must be a whole number of {GUIDED_DT:g} s steps"
             )
         return replace(cls(), **values)
+
+    @staticmethod
+    def _law_values(chosen, guidance: dict) -> dict:
+        """The chosen law's own keys taken out of `guidance`, validated; another law's key
+        is refused, naming the law that reads it."""
+        from ramair.mission.gnc.laws import LAW_NAMES, law
+
+        own = {d.key: (d.name, d.low, d.high, d.unit) for d in chosen.settings}
+        taken = {key: guidance.pop(key) for key in list(guidance) if key in own}
+        for name in LAW_NAMES:
+            if name == chosen.name:
+                continue
+            for declared in law(name).settings:
+                if declared.key in guidance:
+                    raise InputError(
+                        f"guidance.{declared.key}",
+                        guidance[declared.key],
+                        f"the law {chosen.name} does not read it (the law {name} does)",
+                    )
+        degrees = {d.name for d in chosen.settings if d.degrees}
+        return limited_values(taken, "guidance", own, degrees)
 
     @classmethod
     def _values(cls, table: dict, where: str, keys: dict) -> dict:

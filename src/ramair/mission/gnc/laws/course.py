@@ -12,7 +12,7 @@ from ramair.errors import InputError
 from ramair.layout import Layout, Slot
 from ramair.mission.gnc.control import fly_rate
 from ramair.mission.gnc.glide import wrap
-from ramair.mission.gnc.laws import GuidanceLaw, compile_law
+from ramair.mission.gnc.laws import GuidanceLaw, LawSetting
 from ramair.mission.gnc.layout import FLARE, GP, GS, HOMING
 
 PARAMS = Layout(
@@ -29,10 +29,11 @@ CP = PARAMS.index
 def parameters(settings, context) -> np.ndarray:
     """The course (`[guidance] course_deg`, which this law needs), and the course gain
     and dead band of `[guidance]`."""
-    if settings.course is None:
+    course = settings.law_setting("course")
+    if course is None:
         raise InputError("guidance.course_deg", None, 'the law "course" needs it: 0 to 360 deg')
     lp = PARAMS.zeros()
-    lp[CP.COURSE] = settings.course
+    lp[CP.COURSE] = course
     lp[CP.COURSE_GAIN], lp[CP.DEAD_BAND] = settings.course_gain, settings.dead_band
     return lp
 
@@ -57,12 +58,9 @@ def _entry(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - c
     steer(nav, dt_control, wind_n, wind_e, lp, gp, gs)
 
 
-compiled = compile_law(steer, _entry)
-
-
 LAW = GuidanceLaw(
     "course", "a straight glide along a fixed ground course, the flare", PARAMS, parameters,
-    steer, compiled,
+    steer, _entry, settings=(LawSetting("course", "course_deg", 0.0, 360.0, "deg"),),
 )  # fmt: skip
 
 keep_cache_current(globals())

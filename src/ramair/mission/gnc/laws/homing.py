@@ -11,7 +11,7 @@ from ramair.compiled import keep_cache_current
 from ramair.layout import Layout, Slot
 from ramair.mission.gnc.control import actuate, rate_limit
 from ramair.mission.gnc.glide import air_ratio, wrap
-from ramair.mission.gnc.laws import GuidanceLaw, compile_law
+from ramair.mission.gnc.laws import GuidanceLaw
 from ramair.mission.gnc.layout import FLARE, GP, GS
 
 PARAMS = Layout(
@@ -54,16 +54,13 @@ def _entry(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - c
     steer(nav, dt_control, wind_n, wind_e, lp, gp, gs)
 
 
-compiled = compile_law(steer, _entry)
-
-
 LAW = GuidanceLaw(
     "homing",
     "to the target, a fixed deflection outside a dead band (§1's baseline)",
     PARAMS,
     parameters,
     steer,
-    compiled,
+    _entry,
 )
 
 keep_cache_current(globals())

@@ -8,7 +8,7 @@ from numba import njit
 
 from ramair.compiled import keep_cache_current
 from ramair.layout import Layout
-from ramair.mission.gnc.laws import GuidanceLaw, compile_law
+from ramair.mission.gnc.laws import GuidanceLaw
 from ramair.mission.gnc.layout import GS, UNGUIDED
 
 PARAMS = Layout("none law params", ())
@@ -29,9 +29,6 @@ def _entry(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - c
     steer(nav, dt_control, wind_n, wind_e, lp, gp, gs)
 
 
-compiled = compile_law(steer, _entry)
-
-
-LAW = GuidanceLaw("none", "unguided: the brakes held", PARAMS, parameters, steer, compiled, False)
+LAW = GuidanceLaw("none", "unguided: the brakes held", PARAMS, parameters, steer, _entry, False)
 
 keep_cache_current(globals())

@@ -18,7 +18,7 @@ from ramair.compiled import keep_cache_current
 from ramair.layout import Layout, Slot
 from ramair.mission.gnc.control import fly_rate
 from ramair.mission.gnc.glide import glide_brake, glide_height, glide_speed2, wrap
-from ramair.mission.gnc.laws import GuidanceLaw, compile_law
+from ramair.mission.gnc.laws import GuidanceLaw, LawSetting
 from ramair.mission.gnc.layout import (
     FINAL,
     FLARE,
@@ -29,7 +29,6 @@ from ramair.mission.gnc.layout import (
     HOMING,
     LOITER,
 )
-from ramair.mission.settings import FINAL_TIME
 
 #: Above this fraction of the airspeed, the wind where the canopy loiters is strong: it
 #: faces the wind instead of flying S-turns across it.
@@ -69,6 +68,9 @@ PARAMS = Layout(
     ),
 )
 PP = PARAMS.index
+#: The final leg's default length in seconds of the unbraked glide (s): long enough for the
+#: glide control's brakes to move the landing by more than an S-turn's quantum of height.
+FINAL_TIME = 45.0
 
 
 def parameters(settings, context) -> np.ndarray:
@@ -79,11 +81,14 @@ def parameters(settings, context) -> np.ndarray:
     u0, w0 = context.airspeed, context.sink
     lp = PARAMS.zeros()
     radius = u0 / context.turn_rate
-    half_width = settings.half_width if settings.half_width is not None else 2.0 * radius
-    final_leg = settings.final_leg if settings.final_leg is not None else FINAL_TIME * u0
+    half_width = settings.law_setting("half_width")
+    half_width = half_width if half_width is not None else 2.0 * radius
+    final_leg = settings.law_setting("final_leg")
+    final_leg = final_leg if final_leg is not None else FINAL_TIME * u0
     lp[PP.FINAL_LEG], lp[PP.HALF_WIDTH] = final_leg, half_width
     lp[PP.DEAD_BAND], lp[PP.COURSE_GAIN] = settings.dead_band, settings.course_gain
-    lp[PP.TURN_MARGIN], lp[PP.CALM_WIND] = settings.turn_margin, settings.calm_wind
+    lp[PP.TURN_MARGIN] = settings.law_setting("turn_margin")
+    lp[PP.CALM_WIND] = settings.law_setting("calm_wind")
     if context.forecast is not None:
         layer = final_leg * w0 / u0  # the height the final leg takes, unbraked
 
@@ -260,16 +265,20 @@ def _entry(nav, dt_control, wind_n, wind_e, lp, gp, gs):  # pragma: no cover - c
     steer(nav, dt_control, wind_n, wind_e, lp, gp, gs)
 
 
-compiled = compile_law(steer, _entry)
-
-
 LAW = GuidanceLaw(
     "phased",
     "homing, S-turns across the wind, a final leg into the wind timed by height, the flare",
     PARAMS,
     parameters,
     steer,
-    compiled,
+    _entry,
+    settings=(
+        # None: FINAL_TIME of the unbraked glide's airspeed; two radii of the tightest turn
+        LawSetting("final_leg", "final_leg_m", 20.0, 5000.0, "m"),
+        LawSetting("half_width", "half_width_m", 10.0, 5000.0, "m"),
+        LawSetting("turn_margin", "turn_margin_s", 0.0, 120.0, "s", 8.0),
+        LawSetting("calm_wind", "calm_wind_m_s", 0.0, 20.0, "m/s", 0.5),
+    ),
 )
 
 keep_cache_current(globals())
