@@ -147,7 +147,7 @@ def keep_cache_current(namespace: dict) -> None:
 #: About how long a first run compiles on the README's machine (s): a flight's serial
 #: kernels, and a batch's parallel ones (a Monte Carlo, `fly` of many drops); `ramair
 #: warm-up` after installing does both ahead (benchmarks/bench_startup.py).
-COMPILE_SECONDS = {"flight": 35, "batch": 150}
+COMPILE_SECONDS = {"flight": 30, "batch": 130}
 
 
 @contextmanager
