@@ -38,6 +38,36 @@ def test_each_kind_compiles_its_own_models_derivative_alone():
     }
 
 
+def test_a_serial_kernel_calls_its_models_derivative_directly():
+    """`derivative_of` gives the kind's own compiled derivative (the dispatcher itself, so
+    that the call is direct), the same for its batch marker; `batch_flies` is true for the
+    batch markers alone."""
+    from ramair.dynamics.eom import derivative
+    from ramair.dynamics.two_body import two_body_derivative
+
+    for kind, expected in (
+        (kinds.RIGID, derivative),
+        (kinds.RigidInBatch(0), derivative),
+        (kinds.TWO_BODY, two_body_derivative),
+        (kinds.TwoBodyInBatch(1), two_body_derivative),
+    ):
+        impl = kinds._derivative_of(typeof(kind))
+        assert impl(kind) is expected
+    for kind, batch in (
+        (kinds.RIGID, False),
+        (kinds.TWO_BODY, False),
+        (kinds.RigidInBatch(0), True),
+        (kinds.TwoBodyInBatch(1), True),
+    ):
+        assert kinds._batch_flies(typeof(kind))(kind) is batch
+
+    @njit
+    def flies(kind):
+        return kinds.batch_flies(kind)
+
+    assert flies(kinds.RigidInBatch(0)) and not flies(kinds.RIGID)
+
+
 def test_a_batch_kernel_flies_the_same_model():
     """`in_batch` maps each kind to its batch marker (and a batch marker to itself), the
     code kept, so that what a batch flies is what its kind names."""

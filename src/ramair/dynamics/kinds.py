@@ -8,6 +8,10 @@ it is given, and each compilation holds its own model's code alone: a 6-DOF flig
 longer compiles the 9-DOF's derivative beside it (4.5 s of a cold `ramair fly`), and a
 kind with no entry here fails to compile, naming it, instead of silently running another
 model's code. A new model adds its marker and its entries here, and nothing in the kernels.
+
+The serial kernels call `derivative_of(kind)`, the model's compiled derivative itself; the
+parallel batch kernels fly `in_batch(kind)` and take `state_derivative`, through which the
+6-DOF's derivative is inlined into them (`_batch_derivative`).
 """
 
 from __future__ import annotations
@@ -48,9 +52,22 @@ def in_batch(kind):
     raise NotImplementedError("compiled only: called from the kernels")
 
 
+def batch_flies(kind):
+    """Whether `kind` is a marker of the parallel batch kernels (a constant once compiled)."""
+    raise NotImplementedError("compiled only: called from the kernels")
+
+
+def derivative_of(kind):
+    """The compiled state derivative of kind's model (`eom.derivative`'s arguments), to be
+    called where it is taken: a direct call, as fast as naming the function there (called
+    through `state_derivative`'s wrapper, one 6-DOF trajectory flew 18 % slower)."""
+    raise NotImplementedError("compiled only: called from the kernels")
+
+
 def state_derivative(kind, x, brake_l, brake_r, wind, wind_gradient, wind_rate, prm, tab, out,
                      work):  # fmt: skip
-    """dx/dt (into `out`) of the model of `kind` at state x (`eom.derivative`'s arguments)."""
+    """dx/dt (into `out`) of the model of `kind` at state x (`eom.derivative`'s arguments):
+    in a batch kernel's kind, the 6-DOF's derivative inlined (`_batch_derivative`)."""
     raise NotImplementedError("compiled only: called from the kernels")
 
 
@@ -73,6 +90,20 @@ def _in_batch(kind):
     if model is Rigid:
         return lambda kind: RigidInBatch(kind[0])
     return lambda kind: TwoBodyInBatch(kind[0])
+
+
+@overload(batch_flies, inline="always")
+def _batch_flies(kind):
+    if _kind(kind, "batch_flies")[1]:
+        return lambda kind: True
+    return lambda kind: False
+
+
+@overload(derivative_of, inline="always")
+def _derivative_of(kind):
+    if _kind(kind, "derivative_of")[0] is Rigid:
+        return lambda kind: derivative
+    return lambda kind: two_body_derivative
 
 
 def _batch_derivative(kind, x, bl, br, wv, wg, wr, prm, tab, out, work):  # pragma: no cover

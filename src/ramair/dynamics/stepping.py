@@ -17,7 +17,13 @@ from numba import njit, prange
 
 from ramair.compiled import into_batch_kernels, keep_cache_current
 from ramair.dynamics.eom import FAST, PA, S6
-from ramair.dynamics.kinds import in_batch, payload_altitude_of, payload_tumbles
+from ramair.dynamics.kinds import (
+    batch_flies,
+    derivative_of,
+    in_batch,
+    payload_altitude_of,
+    payload_tumbles,
+)
 from ramair.dynamics.kinds import state_derivative as model_derivative
 from ramair.dynamics.two_body import WORK
 from ramair.environment.wind import GUST_ONE_MINUS_COSINE
@@ -139,7 +145,10 @@ def step_one(
         wv[0] += air[9]
         wv[1] += air[10]
         wv[2] += air[11]
-        model_derivative(kind, tmp, bl, br, wv, wg, wr, prm, tab, kd, work)
+        if batch_flies(kind):  # the 6-DOF's derivative inlined into the parallel kernels
+            model_derivative(kind, tmp, bl, br, wv, wg, wr, prm, tab, kd, work)
+        else:  # called: compiled once, with the equilibrium solve's
+            derivative_of(kind)(tmp, bl, br, wv, wg, wr, prm, tab, kd, work)
         weight = 1.0 if stage == 0 or stage == 3 else 2.0
         reach = dt if stage == 2 else h2
         for i in range(n):
