@@ -115,7 +115,7 @@ def test_only_the_batch_kernels_inline_the_per_drop_bodies():
     def caller(name):
         return SimpleNamespace(func_id=SimpleNamespace(func_name=name))
 
-    assert {"_run_guided", "_run_reduced", "_run_batch"} <= BATCH_KERNELS
+    assert {"_run_guided", "_run_batch", "_batch_derivative"} <= BATCH_KERNELS
     for name in BATCH_KERNELS:
         assert into_batch_kernels(None, caller(name), None)
     for name in ("run_serial", "run_batch", "run_guided", "_fly_one", "step_one", "derivative"):

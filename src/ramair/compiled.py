@@ -70,7 +70,7 @@ _IMPORT = re.compile(
 #: `_batch_derivative` is the 6-DOF's derivative as those kernels take it
 #: (`ramair.dynamics.kinds`).
 BATCH_KERNELS = frozenset(
-    {"_run_guided", "_run_reduced", "_run_batch", "open_batch", "_batch_derivative"}
+    {"_run_guided", "_run_batch", "open_batch", "_batch_derivative"}
 )
 
 

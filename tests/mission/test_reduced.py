@@ -23,7 +23,7 @@ from ramair.errors import InputError
 from ramair.mission import load_mission
 from ramair.mission import montecarlo as mc
 from ramair.mission.flight import released
-from ramair.mission.gnc.layout import GP
+from ramair.mission.gnc.layout import GP, GUIDANCE_PARAMS
 from ramair.mission.reduced import (
     H_,
     PSI_,
@@ -247,3 +247,35 @@ def test_bad_plant_inputs_are_refused(setup):
         fly_reduced(plant, start_of(r.state), r.gp, substeps=0)
     with pytest.raises(InputError, match="brakes"):
         fly_reduced(plant, start_of(r.state), r.gp, brakes=(0.0, 9.0))
+
+
+def test_the_one_driver_flies_a_plant_by_its_kind_and_refuses_an_unknown_one():
+    """The per-drop driver reaches a plant only through `plant_step`, chosen by the kind's
+    type: the reduced glider's stop is its canopy at the ground (its altitude less the
+    reach), the 6-DOF's a payload below it; a kind that no plant registers fails to
+    compile, so no plant's code runs for another's."""
+    from collections import namedtuple
+
+    from numba import njit
+    from numba.core.errors import TypingError
+
+    from ramair.dynamics.kinds import RIGID
+    from ramair.dynamics.stepping import GROUND, RUNNING
+    from ramair.mission import plant_step
+    from ramair.mission.reduced import H_, REDUCED, STATE_SIZE
+
+    @njit
+    def stops(kind, x, prm, gp):
+        return plant_step.stop(kind, x, prm, gp)
+
+    gp = GUIDANCE_PARAMS.zeros()
+    gp[GP.GROUND], gp[GP.REACH] = 100.0, 8.0
+    x = np.zeros(STATE_SIZE)
+    x[H_] = 108.0
+    assert stops(REDUCED, x, np.zeros(1), gp) == GROUND
+    x[H_] = 108.5
+    assert stops(REDUCED, x, np.zeros(1), gp) == RUNNING
+    Other = namedtuple("Other", "code")
+    with pytest.raises(TypingError):
+        stops(Other(7), x, np.zeros(1), gp)
+    assert RIGID != REDUCED  # a plant's kind is no other's

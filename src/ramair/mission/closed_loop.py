@@ -26,8 +26,9 @@ Steps = namedtuple("Steps", "dt nsteps period every")
 #: velocities (N × K × 3, m/s NED).
 Winds = namedtuple("Winds", "gusts altitude velocity")
 #: Each drop's guidance: the shared parameters (N × GUIDANCE_PARAMS), the law's own
-#: (N × its Layout) and the guidance state (N × GUIDANCE_STATE, written).
-Guidance = namedtuple("Guidance", "params law_params state")
+#: (N × its Layout), the guidance state (N × GUIDANCE_STATE, written) and the brakes each
+#: drop starts with (N × 2, left and right, rad; held by one that flies no guidance).
+Guidance = namedtuple("Guidance", "params law_params state brakes")
 #: The Dryden table (altitudes, m MSL; TURBULENCE_COLUMNS by altitude) and each drop's
 #: intensity factor (0: none) and noise seed.
 Turbulence = namedtuple("Turbulence", "altitude table scale seed")

@@ -2,11 +2,13 @@
 loop (`ramair.mission.gnc`, through the shared control period of
 `ramair.mission.closed_loop`), without a call back into Python per control period.
 
-The kernel steps any dynamics model (the 6-DOF or the 9-DOF, `ramair.dynamics.stepping`)
-with the brakes the law set at the start of each control period held through it; it stops
-each drop when its payload reaches the ground and interpolates the touchdown within the
-last step. The law is an argument (a compiled guidance law of `ramair.mission.gnc.laws`):
-the kernel is compiled once for every law.
+One per-drop driver (`_fly_one`) flies every plant: the dynamics models (the 6-DOF or the
+9-DOF, `ramair.dynamics.stepping`, their parts of a drop here) and the reduced-order glider
+(`ramair.mission.reduced`), each through its kind's `plant_step` overloads. The brakes the
+law sets at the start of each control period are held through it; each drop stops when it
+reaches the ground, its touchdown interpolated within the last step. The law is an
+argument (a compiled guidance law of `ramair.mission.gnc.laws`): the kernel is compiled
+once for every law.
 """
 
 from __future__ import annotations
@@ -18,9 +20,11 @@ from typing import ClassVar
 
 import numpy as np
 from numba import njit, prange
+from numba.extending import overload
 
 from ramair.compiled import into_batch_kernels, keep_cache_current
 from ramair.dynamics.eom import FAST, PA, S6
+from ramair.dynamics.kinds import _MODEL as DYNAMICS_KINDS
 from ramair.dynamics.kinds import in_batch, payload_altitude_of
 from ramair.dynamics.stepping import (
     GROUND,
@@ -53,6 +57,8 @@ from ramair.mission.gnc.layout import (
 )
 from ramair.mission.gnc.navigation import ground_velocity, heading_rate
 from ramair.mission.gnc.start import start_guidance
+from ramair.mission.plant_step import advance, sense, start_drop, stop, touchdown
+from ramair.mission.reduced import REDUCED  # noqa: F401  (its plant_step overloads)
 from ramair.mission.settings import GuidanceSettings
 from ramair.quantities import Quantity, quantity
 
@@ -78,47 +84,131 @@ def _turbulence(x, kd, air, dt, tz, turb_h, turb_p, scale, g):  # pragma: no cov
 Records = namedtuple("Records", "states brakes phases status stopped_at landing spiral")
 
 
+# --- the dynamics models' part of a drop (`plant_step`), for every kind of `kinds` -----
+
+
+def _dynamics(kind) -> bool:
+    return getattr(kind, "instance_class", None) in DYNAMICS_KINDS
+
+
+@overload(start_drop, inline="always")
+def _dynamics_start(kind, x, dt, gp, gs, prm, kd, air, tz, scale, seed, gusts, wind_h, wind_v):
+    if not _dynamics(kind):
+        return None
+
+    def start(kind, x, dt, gp, gs, prm, kd, air, tz, scale, seed, gusts, wind_h, wind_v):
+        start_guidance(x, gp, gs)  # the final leg from the line flown
+        if scale > 0.0:  # the first step meets the air at the state's own speed
+            start_turbulence(seed, tz)
+            kd[0], kd[1], kd[2] = ground_velocity(x)
+            wind_at(0.0, -x[S6.Z], gusts, wind_h, wind_v, air[0:3], air[3:6], air[6:9])
+
+    return start
+
+
+@overload(sense, inline="always")
+def _dynamics_sense(kind, control, x, t, dt, gusts, wind_h, wind_v, wv, wg, wr, prm, tables,
+                    gp, gs, cv, air, tz, g, scale, turb_h, turb_p):  # fmt: skip
+    if not _dynamics(kind):
+        return None
+
+    def read(kind, control, x, t, dt, gusts, wind_h, wind_v, wv, wg, wr, prm, tables, gp, gs,
+             cv, air, tz, g, scale, turb_h, turb_p):  # fmt: skip
+        if not control:
+            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        wind_at(t, -x[S6.Z], gusts, wind_h, wind_v, wv, wg, wr)
+        vn, ve, vd = ground_velocity(x)
+        airspeed = np.hypot(vn - wv[0], ve - wv[1])
+        return x[S6.X], x[S6.Y], -x[S6.Z], vn, ve, vd, x[S6.PSI], heading_rate(x), airspeed
+
+    return read
+
+
+@overload(advance, inline="always")
+def _dynamics_advance(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables, kd, ksum,
+                      tmp, air, work, tz, g, scale, turb_h, turb_p):  # fmt: skip
+    if not _dynamics(kind):
+        return None
+
+    def step(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables, kd, ksum, tmp, air,
+             work, tz, g, scale, turb_h, turb_p):  # fmt: skip
+        if scale > 0.0:
+            _turbulence(x, kd, air, dt, tz, turb_h, turb_p, scale, g)
+        step_one(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables, kd, ksum, tmp, air,
+                 work)  # fmt: skip
+
+    return step
+
+
+@overload(stop, inline="always")
+def _dynamics_stop(kind, x, prm, gp):
+    if not _dynamics(kind):
+        return None
+    return lambda kind, x, prm, gp: stop_code(kind, x, prm, prm[PA.REACH])
+
+
+@overload(touchdown, inline="always")
+def _dynamics_touchdown(kind, code, prev, x, dt, prm, gp, air, landing):
+    if not _dynamics(kind):
+        return None
+
+    def land(kind, code, prev, x, dt, prm, gp, air, landing):
+        f = 1.0
+        if code == GROUND:  # the touchdown within the step: payload altitude linear in t
+            a0 = payload_altitude_of(kind, prev, prm) - prm[PA.GROUND]
+            a1 = payload_altitude_of(kind, x, prm) - prm[PA.GROUND]
+            f = a0 / (a0 - a1) if a0 > a1 else 1.0
+        for i in range(x.size):
+            landing[i] = prev[i] + f * (x[i] - prev[i])
+        return f
+
+    return land
+
+
+# --- the one per-drop driver --------------------------------------------------------------
+
+
 @njit(cache=True, inline=into_batch_kernels)
 def _fly_one(
     law, kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, lp,
-    gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status,
+    gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status,
     stopped_at, landing, spiral,
 ):  # fmt: skip  # pragma: no cover - compiled
-    """Drop j of a batch, flown by the guidance law `law` (LAW_SIGNATURE): run_guided's body,
-    inlined into its parallel loop (`compiled.into_batch_kernels`), called by the serial
-    kernel."""
+    """Drop j of a batch of any plant (its `kind`: `plant_step`), flown by the guidance law
+    `law` (LAW_SIGNATURE) from the brakes `brakes[j]` (held when it flies no guidance):
+    run_guided's body, inlined into its parallel loops (`compiled.into_batch_kernels`),
+    called by the serial kernel."""
     n = states.shape[1]
     x = states[j].copy()
     prev = x.copy()
     kd, ksum, tmp = np.empty(n), np.empty(n), np.empty(n)
     air, work = np.zeros(12), np.empty(WORK)
     scale = turb_scale[j]
-    tz, g = np.empty(TURBULENCE_SIZE), np.empty(3)
-    if scale > 0.0:  # the first step meets the air at the state's own speed
-        start_turbulence(turb_seed[j], tz)
-        kd[0], kd[1], kd[2] = ground_velocity(x)
-        wind_at(0.0, -x[S6.Z], gusts[j], wind_h[j], wind_v[j], air[0:3], air[3:6], air[6:9])
+    tz, g = np.empty(TURBULENCE_SIZE), np.zeros(3)
     wv, wg, wr = np.empty(3), np.empty(3), np.empty(3)
     ct, cv = np.zeros(1), np.zeros((1, 2))
     nav = np.empty(NAV_SIZE)
-    # this drop's own: gusts, guidance state and parameters, dynamics parameters, wind
+    # this drop's own: gusts, guidance state and parameters, plant parameters, wind
     gj, gsj, gpj, lpj, pj = gusts[j], gstate[j], gp[j], lp[j], prm[j]
     wh, wvj = wind_h[j], wind_v[j]
-    reach = pj[PA.REACH]
-    guided = gpj[GP.GUIDED] != 0.0  # unguided: no navigation, no guidance, no brakes
+    guided = gpj[GP.GUIDED] != 0.0  # unguided: no navigation, no guidance; brakes held
     for i in range(n):
         rec[j, 0, i] = x[i]
-    start_guidance(x, gpj, gsj)  # the final leg from the line flown
+    start_drop(kind, x, dt, gpj, gsj, pj, kd, air, tz, scale, turb_seed[j], gj, wh, wvj)
+    gsj[GS.BRAKE_L], gsj[GS.BRAKE_R] = brakes[j, 0], brakes[j, 1]
+    cv[0, 0], cv[0, 1] = brakes[j, 0], brakes[j, 1]
     beyond = 0.0  # s: the present spell past the spiral boundary
     for s in range(nsteps):
         t = s * dt
-        if s % period == 0:
-            wind_at(t, -x[S6.Z], gj, wh, wvj, wv, wg, wr)
-            vn, ve, vd = ground_velocity(x)
+        control = s % period == 0
+        north, east, h, vn, ve, vd, psi, rate, airspeed = sense(
+            kind, control, x, t, dt, gj, wh, wvj, wv, wg, wr, pj, tab, gpj, gsj, cv, air, tz, g,
+            scale, turb_h, turb_p,
+        )  # fmt: skip
+        if control:
             beyond = control_period(
-                law, guided, j, t, period * dt, x[S6.X], x[S6.Y], -x[S6.Z], vn, ve, vd,
-                x[S6.PSI], heading_rate(x), np.hypot(vn - wv[0], ve - wv[1]), wv[0], wv[1],
-                gpj, lpj, gsj, nav, spiral, beyond,
+                law, guided, j, t, period * dt, north, east, h, vn, ve, vd, psi, rate,
+                airspeed, wv[0], wv[1], gpj, lpj, gsj, nav, spiral, beyond,
             )  # fmt: skip
             if guided:
                 cv[0, 0], cv[0, 1] = gsj[GS.BRAKE_L], gsj[GS.BRAKE_R]
@@ -128,10 +218,11 @@ def _fly_one(
             rec_phase[j, 0] = gsj[GS.PHASE]
         for i in range(n):
             prev[i] = x[i]
-        if scale > 0.0:
-            _turbulence(x, kd, air, dt, tz, turb_h, turb_p, scale, g)
-        step_one(kind, x, t, dt, ct, cv, gj, wh, wvj, pj, tab, kd, ksum, tmp, air, work)
-        code = stop_code(kind, x, pj, reach)
+        advance(
+            kind, x, t, dt, ct, cv, gj, wh, wvj, pj, tab, kd, ksum, tmp, air, work, tz, g, scale,
+            turb_h, turb_p,
+        )  # fmt: skip
+        code = stop(kind, x, pj, gpj)
         if (s + 1) % every == 0 or code != RUNNING:
             slot = (s + 1 + every - 1) // every
             if slot < rec.shape[1]:
@@ -141,13 +232,7 @@ def _fly_one(
                 rec_phase[j, slot] = gsj[GS.PHASE]
         if code != RUNNING:
             status[j] = code
-            f = 1.0
-            if code == GROUND:  # the touchdown within the step: payload altitude linear in t
-                a0 = payload_altitude_of(kind, prev, pj) - pj[PA.GROUND]
-                a1 = payload_altitude_of(kind, x, pj) - pj[PA.GROUND]
-                f = a0 / (a0 - a1) if a0 > a1 else 1.0
-            for i in range(n):
-                landing[j, i] = prev[i] + f * (x[i] - prev[i])
+            f = touchdown(kind, code, prev, x, dt, pj, gpj, air, landing[j])
             stopped_at[j] = t + f * dt
             break
     for i in range(n):
@@ -157,7 +242,7 @@ def _fly_one(
 @njit(cache=True, parallel=True, error_model="numpy", fastmath=FAST)
 def _run_guided(
     law, kind, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp, lp,
-    gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status,
+    gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase, status,
     stopped_at, landing, spiral,
 ):  # fmt: skip  # pragma: no cover
     """run_guided's parallel loop, over the records' arrays: unpacked inside a parallel
@@ -166,8 +251,8 @@ def _run_guided(
     for j in prange(states.shape[0]):
         _fly_one(
             law, kind, j, states, dt, nsteps, period, every, gusts, wind_h, wind_v, prm, tab, gp,
-            lp, gstate, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes, rec_phase,
-            status, stopped_at, landing, spiral,
+            lp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, rec, rec_brakes,
+            rec_phase, status, stopped_at, landing, spiral,
         )  # fmt: skip
 
 
@@ -175,10 +260,11 @@ def _run_guided(
 def run_guided(
     law, states, steps, dynamics, tables, winds, guidance, turbulence, out
 ):  # pragma: no cover - compiled
-    """Fly every drop of `states` (N × the model's state) up to steps.nsteps steps of
+    """Fly every drop of `states` (N × the plant's state) up to steps.nsteps steps of
     steps.dt s, guided by `law` (a compiled guidance law, LAW_SIGNATURE:
-    `ramair.mission.gnc.laws`), each with its own dynamics parameters (`stepping.ModelParams`; the
-    model's AeroTables `tables`), air
+    `ramair.mission.gnc.laws`), each with its own plant parameters (`stepping.ModelParams`:
+    a dynamics model's, or the reduced glider's; the plant's tables `tables`: its
+    AeroTables, or `reduced.ReducedTables`), air
     (`Winds`), guidance parameters, law parameters and guidance state (`Guidance`) and
     turbulence (`Turbulence`), the law setting the brakes every steps.period steps; into
     `out` (`Records`): a record every steps.every steps ([:, 0] the start; as many as they
@@ -187,9 +273,9 @@ def run_guided(
     _run_guided(
         law, dynamics.kind, states, steps.dt, steps.nsteps, steps.period, steps.every,
         winds.gusts, winds.altitude, winds.velocity, dynamics.params, tables, guidance.params,
-        guidance.law_params, guidance.state, turbulence.altitude, turbulence.table,
-        turbulence.scale, turbulence.seed, out.states, out.brakes, out.phases, out.status,
-        out.stopped_at, out.landing, out.spiral,
+        guidance.law_params, guidance.state, guidance.brakes, turbulence.altitude,
+        turbulence.table, turbulence.scale, turbulence.seed, out.states, out.brakes,
+        out.phases, out.status, out.stopped_at, out.landing, out.spiral,
     )  # fmt: skip
 
 
@@ -204,9 +290,10 @@ def run_serial(
         _fly_one(
             law, dynamics.kind, j, states, steps.dt, steps.nsteps, steps.period, steps.every,
             winds.gusts, winds.altitude, winds.velocity, dynamics.params, tables,
-            guidance.params, guidance.law_params, guidance.state, turbulence.altitude,
-            turbulence.table, turbulence.scale, turbulence.seed, out.states, out.brakes,
-            out.phases, out.status, out.stopped_at, out.landing, out.spiral,
+            guidance.params, guidance.law_params, guidance.state, guidance.brakes,
+            turbulence.altitude, turbulence.table, turbulence.scale, turbulence.seed,
+            out.states, out.brakes, out.phases, out.status, out.stopped_at, out.landing,
+            out.spiral,
         )  # fmt: skip
 
 
@@ -632,7 +719,7 @@ def fly(
         ModelParams(first.kind, prm),
         first.tables,
         Winds(_gusts(gusts, n), wind_h, wind_v),
-        Guidance(gps, lps, gstate),
+        Guidance(gps, lps, gstate, np.zeros((n, 2))),
         Turbulence(turb_h, turb_p, turb_scale, turb_seed),
         Records(rec, rec_brakes, rec_phase, status, stopped, landing, spiral),
     )

@@ -2,8 +2,10 @@
 one registry: the rigid 6-DOF and the two-body 9-DOF (`ramair.mission.flight`, over the
 dynamics models of `ramair.dynamics`) and the reduced-order glider
 (`ramair.mission.reduced`). Each turns a batch of dispersed drops into one compiled flight;
-all fly the same guidance, navigation and control (`ramair.mission.gnc`) through the same
-control period (`ramair.mission.closed_loop`).
+all are flown by the one per-drop driver (`flight._fly_one`, each plant's part of a step
+chosen by its kind: `ramair.mission.plant_step`), with the same guidance, navigation and
+control (`ramair.mission.gnc`) through the same control period
+(`ramair.mission.closed_loop`).
 """
 
 from __future__ import annotations

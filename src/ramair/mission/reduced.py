@@ -42,15 +42,16 @@ from collections import namedtuple
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
+from numba.extending import overload
 
-from ramair.compiled import into_batch_kernels, keep_cache_current
-from ramair.dynamics.stepping import GROUND, wind_at
-from ramair.environment.turbulence import STATE_SIZE as TURBULENCE_SIZE
+from ramair.compiled import keep_cache_current
+from ramair.dynamics.kinds import in_batch
+from ramair.dynamics.stepping import GROUND, RUNNING, wind_at
 from ramair.environment.turbulence import advance_turbulence, start_turbulence
 from ramair.errors import InputError
 from ramair.layout import Layout, Slot
-from ramair.mission.closed_loop import Guidance, Steps, Turbulence, Winds, control_period
+from ramair.mission.closed_loop import Guidance, Steps, Turbulence, Winds
 from ramair.mission.gnc.layout import (
     FLARE,
     G0,
@@ -59,9 +60,9 @@ from ramair.mission.gnc.layout import (
     GS,
     GUIDANCE_PARAMS,
     GUIDANCE_STATE,
-    NAV_SIZE,
 )
 from ramair.mission.gnc.start import start_guidance_at
+from ramair.mission.plant_step import advance, sense, start_drop, stop, touchdown
 
 REDUCED_PARAMS = Layout(
     "reduced params",
@@ -126,60 +127,75 @@ def _bilinear(x, y, xs, ys, table):  # pragma: no cover - compiled
     return low * (1.0 - fx) + high * fx
 
 
-#: What the reduced plant flies by: each drop's REDUCED_PARAMS (N × its Layout); the
-#: density (kg/m³) at rising altitudes (m MSL); the steady turn rate (rad/s) at symmetric
-#: brakes × asymmetric deflections (rad) at the reference density, the turn's sink over the
-#: load factor's and its horizontal airspeed over the straight glide's there.
+#: The reduced plant's kind (`plant_step`: it flies in `flight`'s one per-drop driver).
+Reduced = namedtuple("Reduced", "code")
+REDUCED = Reduced(2)
+#: What the reduced plant flies by, beside each drop's REDUCED_PARAMS (its `ModelParams`):
+#: the density (kg/m³) at rising altitudes (m MSL); the steady turn rate (rad/s) at
+#: symmetric brakes × asymmetric deflections (rad) at the reference density, the turn's
+#: sink over the load factor's and its horizontal airspeed over the straight glide's there.
 ReducedTables = namedtuple(
-    "ReducedTables",
-    "params rho_altitude rho turn_brake turn_deflection turn_rate turn_sink turn_speed",
+    "ReducedTables", "rho_altitude rho turn_brake turn_deflection turn_rate turn_sink turn_speed"
 )
-#: What a batch of the reduced plant writes: each drop's status, stop time (s), touchdown
-#: (N × LANDING_SIZE) and time past the spiral boundary (N × 2).
-Landings = namedtuple("Landings", "status stopped_at landing spiral")
+# Its scratch (the driver's `air`): the last step's airspeed and wind, the step's ground
+# velocity and steady turn rate (worked out before the control period), the turn lags'
+# decays over a step.
+_SPEED, _AIR_N, _AIR_E, _VN, _VE, _VD, _STEADY, _DECAY_FAST, _DECAY_SLOW = range(9)
 
 
-@njit(cache=True, inline=into_batch_kernels)
-def _fly_reduced_one(
-    law, j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d,
-    turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
-    stopped_at, landing, spiral,
-):  # fmt: skip  # pragma: no cover - compiled
-    """Drop j of a batch (run_reduced's body, inlined into its parallel loop as
-    `flight._fly_one` is)."""
-    x = states[j].copy()
-    gpj, lpj, gsj, rpj = gp[j], lp[j], gstate[j], rp[j]
-    gj, wh, wvj = gusts[j], wind_h[j], wind_v[j]
-    wv, wg, wr = np.empty(3), np.empty(3), np.empty(3)
-    nav = np.empty(NAV_SIZE)
-    tz, g = np.empty(TURBULENCE_SIZE), np.zeros(3)
-    scale = turb_scale[j]
-    if scale > 0.0:
-        start_turbulence(turb_seed[j], tz)
-    guided = gpj[GP.GUIDED] != 0.0
-    start_guidance_at(x[N_], x[E_], x[H_], gpj, gsj)  # the final leg from the line flown
-    gsj[GS.BRAKE_L], gsj[GS.BRAKE_R] = brakes[j, 0], brakes[j, 1]
-    ground = gpj[GP.GROUND] + gpj[GP.REACH]  # the canopy's altitude at touchdown
-    fast, lag_fast, lag_slow = rpj[RP.TURN_FAST], rpj[RP.TURN_LAG_FAST], rpj[RP.TURN_LAG]
-    decay_fast, decay_slow = 1.0 - np.exp(-dt / lag_fast), 1.0 - np.exp(-dt / lag_slow)
-    beyond = 0.0
-    airspeed, air_n, air_e = -1.0, 0.0, 0.0  # the last step's airspeed and wind
-    for s in range(nsteps):
-        t = s * dt
-        wind_at(t, x[H_], gj, wh, wvj, wv, wg, wr)
-        brake = min(gsj[GS.BRAKE_L], gsj[GS.BRAKE_R])
-        asym = gsj[GS.BRAKE_R] - gsj[GS.BRAKE_L]  # + pulls the right side: turns right
-        u, w = _glide(gpj, brake)
-        if gsj[GS.PHASE] == FLARE:  # the flare's own glide, from its start to touchdown
-            u, w = rpj[RP.FLARE_U], rpj[RP.FLARE_W]
-        k = rpj[RP.SPEED_FACTOR] * np.sqrt(rpj[RP.RHO_REF] / _linear(x[H_], rho_h, rho))
+def _reduced(kind) -> bool:
+    return getattr(kind, "instance_class", None) is Reduced
+
+
+@overload(in_batch, inline="always")
+def _reduced_in_batch(kind):
+    if not _reduced(kind):
+        return None
+    return lambda kind: kind  # one kind, serial or parallel
+
+
+@overload(start_drop, inline="always")
+def _reduced_start(kind, x, dt, gp, gs, prm, kd, air, tz, scale, seed, gusts, wind_h, wind_v):
+    if not _reduced(kind):
+        return None
+
+    def start(kind, x, dt, gp, gs, prm, kd, air, tz, scale, seed, gusts, wind_h, wind_v):
+        if scale > 0.0:
+            start_turbulence(seed, tz)
+        start_guidance_at(x[N_], x[E_], x[H_], gp, gs)  # the final leg from the line flown
+        air[_SPEED] = -1.0  # no step yet
+        air[_DECAY_FAST] = 1.0 - np.exp(-dt / prm[RP.TURN_LAG_FAST])
+        air[_DECAY_SLOW] = 1.0 - np.exp(-dt / prm[RP.TURN_LAG])
+
+    return start
+
+
+@overload(sense, inline="always")
+def _reduced_sense(kind, control, x, t, dt, gusts, wind_h, wind_v, wv, wg, wr, prm, tables, gp,
+                   gs, cv, air, tz, g, scale, turb_h, turb_p):  # fmt: skip
+    if not _reduced(kind):
+        return None
+
+    def rates(kind, control, x, t, dt, gusts, wind_h, wind_v, wv, wg, wr, prm, tables, gp, gs,
+              cv, air, tz, g, scale, turb_h, turb_p):  # fmt: skip
+        turn_s, turn_d = tables.turn_brake, tables.turn_deflection
+        wind_at(t, x[H_], gusts, wind_h, wind_v, wv, wg, wr)
+        brake = min(cv[0, 0], cv[0, 1])
+        asym = cv[0, 1] - cv[0, 0]  # + pulls the right side: turns right
+        u, w = _glide(gp, brake)
+        if gs[GS.PHASE] == FLARE:  # the flare's own glide, from its start to touchdown
+            u, w = prm[RP.FLARE_U], prm[RP.FLARE_W]
+        k = prm[RP.SPEED_FACTOR] * np.sqrt(prm[RP.RHO_REF] / _linear(x[H_], tables.rho_altitude,
+                                                                     tables.rho))  # fmt: skip
         u *= k
-        w *= k * rpj[RP.SINK_FACTOR] / rpj[RP.SPEED_FACTOR]
+        w *= k * prm[RP.SINK_FACTOR] / prm[RP.SPEED_FACTOR]
         r = x[R_FAST] + x[R_SLOW]
         # a turn flies slower over the ground (banked, slipping), and sinks faster: the load
         # factor's 1/cos^{3/2}φ and the drag of the brake pulled (the turns' beyond it)
-        u *= _bilinear(brake, abs(asym), turn_s, turn_d, turn_u)
-        w *= (1.0 + (u * r / G0) ** 2) ** 0.75 * _bilinear(brake, abs(asym), turn_s, turn_d, turn_w)
+        u *= _bilinear(brake, abs(asym), turn_s, turn_d, tables.turn_speed)
+        w *= (1.0 + (u * r / G0) ** 2) ** 0.75 * _bilinear(
+            brake, abs(asym), turn_s, turn_d, tables.turn_sink
+        )
         c, sn = np.cos(x[PSI_]), np.sin(x[PSI_])
         if scale > 0.0:
             advance_turbulence(tz, dt, np.sqrt(u * u + w * w), x[H_], turb_h, turb_p, scale, g)
@@ -188,78 +204,81 @@ def _fly_reduced_one(
         # regaining the glide's airspeed — that one, or the new one after a change of brakes
         # or density — costs height, ½(V² − V'²)/g (the flare's glide has its own in it)
         speed = np.sqrt(u * u + w * w)
-        if airspeed < 0.0:
-            airspeed, air_n, air_e = speed, wv[0], wv[1]
-        met = airspeed - ((wv[0] - air_n) * c + (wv[1] - air_e) * sn)
-        climb = 0.0 if gsj[GS.PHASE] == FLARE else (met * met - speed * speed) / (2.0 * G0 * dt)
-        airspeed, air_n, air_e = speed, wv[0], wv[1]
+        if air[_SPEED] < 0.0:
+            air[_SPEED], air[_AIR_N], air[_AIR_E] = speed, wv[0], wv[1]
+        met = air[_SPEED] - ((wv[0] - air[_AIR_N]) * c + (wv[1] - air[_AIR_E]) * sn)
+        climb = 0.0 if gs[GS.PHASE] == FLARE else (met * met - speed * speed) / (2.0 * G0 * dt)
+        air[_SPEED], air[_AIR_N], air[_AIR_E] = speed, wv[0], wv[1]
         vn = u * c + wv[0] + g[0] * c - g[1] * sn
         ve = u * sn + wv[1] + g[0] * sn + g[1] * c
         vd = w + wv[2] + g[2] - climb
-        if s % substeps == 0:  # §8.3's boundary on the turn in the air: u the airspeed
-            beyond = control_period(
-                law, guided, j, t, substeps * dt, x[N_], x[E_], x[H_], vn, ve, vd, x[PSI_], r,
-                u, wv[0], wv[1], gpj, lpj, gsj, nav, spiral, beyond,
-            )  # fmt: skip
-        h0 = x[H_]
-        x[N_] += vn * dt
-        x[E_] += ve * dt
-        x[H_] -= vd * dt
+        air[_VN], air[_VE], air[_VD] = vn, ve, vd
+        # the steady turn at these brakes (the step's turn, whatever the control period sets)
+        air[_STEADY] = np.sign(asym) * _bilinear(
+            brake, abs(asym), turn_s, turn_d, tables.turn_rate
+        ) * k  # fmt: skip
+        # §8.3's boundary on the turn in the air: u the airspeed
+        return x[N_], x[E_], x[H_], vn, ve, vd, x[PSI_], r, u
+
+    return rates
+
+
+@overload(advance, inline="always")
+def _reduced_advance(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables, kd, ksum, tmp,
+                     air, work, tz, g, scale, turb_h, turb_p):  # fmt: skip
+    if not _reduced(kind):
+        return None
+
+    def step(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables, kd, ksum, tmp, air,
+             work, tz, g, scale, turb_h, turb_p):  # fmt: skip
+        x[N_] += air[_VN] * dt
+        x[E_] += air[_VE] * dt
+        x[H_] -= air[_VD] * dt
         # the turn rate's two parts, each a first-order lag toward its share of the steady
         # rate, and the heading they turn through over the step, exactly
-        steady = np.sign(asym) * _bilinear(brake, abs(asym), turn_s, turn_d, turn_r) * k
+        fast, steady = prm[RP.TURN_FAST], air[_STEADY]
+        decay_fast, decay_slow = air[_DECAY_FAST], air[_DECAY_SLOW]
         a, b = fast * steady - x[R_FAST], (1.0 - fast) * steady - x[R_SLOW]
-        x[PSI_] += steady * dt - a * lag_fast * decay_fast - b * lag_slow * decay_slow
+        x[PSI_] += (
+            steady * dt - a * prm[RP.TURN_LAG_FAST] * decay_fast
+            - b * prm[RP.TURN_LAG] * decay_slow
+        )  # fmt: skip
         x[R_FAST] += a * decay_fast
         x[R_SLOW] += b * decay_slow
-        if x[H_] <= ground:
-            f = (h0 - ground) / (h0 - x[H_]) if h0 > x[H_] else 1.0
-            status[j] = GROUND
-            stopped_at[j] = t + f * dt
-            landing[j, 0] = x[N_] - (1.0 - f) * vn * dt
-            landing[j, 1] = x[E_] - (1.0 - f) * ve * dt
-            landing[j, 2] = vd
-            landing[j, 3] = np.hypot(vn, ve)
-            landing[j, 4] = np.arctan2(ve, vn)
-            landing[j, 5] = x[PSI_]
-            break
-    for i in range(x.size):
-        states[j, i] = x[i]
+
+    return step
 
 
-@njit(cache=True)
-def run_reduced(
-    law, states, steps, plant, winds, guidance, brakes, turbulence, out
-):  # pragma: no cover
-    """Fly every drop of `states` (N × STATE_SIZE) as the kinematic glider, steps.nsteps
-    steps of steps.dt s, the law (as `run_guided`'s) setting its brakes every steps.period
-    of them, by the plant's `ReducedTables`; brakes (N × 2, rad): the left and right brakes
-    each drop starts with (and, unguided, holds); the winds, guidance and turbulence as
-    `run_guided`'s; into `out` (`Landings`): status GROUND on landing, the touchdown, the
-    spiral times as run_guided's."""
-    _run_reduced(
-        law, states, steps.dt, steps.nsteps, steps.period, winds.gusts, winds.altitude,
-        winds.velocity, plant.params, plant.rho_altitude, plant.rho, plant.turn_brake,
-        plant.turn_deflection, plant.turn_rate, plant.turn_sink, plant.turn_speed,
-        guidance.params, guidance.law_params, guidance.state, brakes, turbulence.altitude,
-        turbulence.table, turbulence.scale, turbulence.seed, out.status, out.stopped_at,
-        out.landing, out.spiral,
-    )  # fmt: skip
+@overload(stop, inline="always")
+def _reduced_stop(kind, x, prm, gp):
+    if not _reduced(kind):
+        return None
+
+    def landed(kind, x, prm, gp):  # the canopy's altitude at touchdown
+        return GROUND if x[H_] <= gp[GP.GROUND] + gp[GP.REACH] else RUNNING
+
+    return landed
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
-def _run_reduced(
-    law, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s, turn_d,
-    turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale, turb_seed, status,
-    stopped_at, landing, spiral,
-):  # fmt: skip  # pragma: no cover
-    """run_reduced's parallel loop, over the records' arrays (`flight._run_guided`)."""
-    for j in prange(states.shape[0]):
-        _fly_reduced_one(
-            law, j, states, dt, nsteps, substeps, gusts, wind_h, wind_v, rp, rho_h, rho, turn_s,
-            turn_d, turn_r, turn_w, turn_u, gp, lp, gstate, brakes, turb_h, turb_p, turb_scale,
-            turb_seed, status, stopped_at, landing, spiral,
-        )  # fmt: skip
+@overload(touchdown, inline="always")
+def _reduced_touchdown(kind, code, prev, x, dt, prm, gp, air, landing):
+    if not _reduced(kind):
+        return None
+
+    def land(kind, code, prev, x, dt, prm, gp, air, landing):
+        ground = gp[GP.GROUND] + gp[GP.REACH]
+        h0 = prev[H_]
+        f = (h0 - ground) / (h0 - x[H_]) if h0 > x[H_] else 1.0
+        vn, ve = air[_VN], air[_VE]
+        landing[0] = x[N_] - (1.0 - f) * vn * dt
+        landing[1] = x[E_] - (1.0 - f) * ve * dt
+        landing[2] = air[_VD]
+        landing[3] = np.hypot(vn, ve)
+        landing[4] = np.arctan2(ve, vn)
+        landing[5] = x[PSI_]
+        return f
+
+    return land
 
 
 keep_cache_current(globals())
@@ -594,12 +613,14 @@ def fly_reduced(
     turb_h, turb_p, turb_scale, turb_seed = _turbulence_inputs(
         turbulence, turbulence_scale, turbulence_seed, n, gps, x6, float(gps[0, GP.GROUND])
     )
+    from ramair.dynamics.stepping import ModelParams
+    from ramair.mission.flight import Records, run_guided
+
     status = np.zeros(n, dtype=np.int64)
     stopped = np.full(n, np.nan)
     landing = np.full((n, LANDING_SIZE), np.nan)
     spiral = np.zeros((n, 2))
     tables = ReducedTables(
-        rp,
         *(
             np.ascontiguousarray(a, dtype=float)
             for a in (
@@ -608,17 +629,21 @@ def fly_reduced(
             )
         ),
     )  # fmt: skip
-    run_reduced(
+    nsteps = round(duration / dt)
+    run_guided(
         chosen.compiled,
         x,
-        Steps(dt, round(duration / dt), int(substeps), 0),
+        Steps(dt, nsteps, int(substeps), nsteps + 1),  # no records: the touchdown alone
+        ModelParams(REDUCED, rp),
         tables,
         Winds(_gusts(None, n), wind_h, wind_v),
-        Guidance(gps, lps, np.zeros((n, GUIDANCE_STATE.size))),
-        held,
+        Guidance(gps, lps, np.zeros((n, GUIDANCE_STATE.size)), held),
         Turbulence(turb_h, turb_p, turb_scale, turb_seed),
-        Landings(status, stopped, landing, spiral),
-    )
+        Records(
+            np.full((n, 1, STATE_SIZE), np.nan), np.full((n, 1, 2), np.nan),
+            np.full((n, 1), np.nan), status, stopped, landing, spiral,
+        ),
+    )  # fmt: skip
     return ReducedFlight(status, stopped, landing, spiral[:, 0], spiral[:, 1], x)
 
 
