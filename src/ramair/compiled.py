@@ -69,9 +69,7 @@ _IMPORT = re.compile(
 #: (numba specialises a call on its literal arguments: `_table(…, 3)`, `normal(seed, 2)`).
 #: `_batch_derivative` is the 6-DOF's derivative as those kernels take it
 #: (`ramair.dynamics.kinds`).
-BATCH_KERNELS = frozenset(
-    {"_run_guided", "_run_batch", "open_batch", "_batch_derivative"}
-)
+BATCH_KERNELS = frozenset({"_run_guided", "_run_batch", "open_batch", "_batch_derivative"})
 
 
 def into_batch_kernels(expr, caller, callee) -> bool:
