@@ -2,7 +2,8 @@
 
 Reports, for each model, the compile time (numba caches the compiled kernels on disk, so a
 second process starts warm), one 600 s trajectory at dt = 0.02 s as a multiple of real time
-(with the model's stable time step beside it), and a batch of N trajectories × 600 s
+(with the model's stable time step beside it) on the serial kernel it flies by default and
+on the parallel one (`simulate(parallel=True)`), and a batch of N trajectories × 600 s
 (default 1000) in trajectory-steps per second on all cores.
 
 The machine this runs on is shared and its speed wanders by up to 2× within an hour, so a
@@ -64,17 +65,21 @@ def bench(name: str, n: int) -> None:
         f"{time.perf_counter() - t0:.2f} s; stable time step {stable_time_step(model):.3f} s"
     )
     flare = ControlSchedule((Ramp(3.0, 1.7, np.radians(90.0)), Ramp(300.0, 1.7, 0.0)))
-    times = []
-    for _ in range(7):  # the median of seven: a shared machine's timings scatter
-        t0 = time.perf_counter()
-        h = simulate(model, x0, 600.0, 0.02, controls=flare, record_every=50)
-        times.append(time.perf_counter() - t0)
-    dt, best = sorted(times)[3], min(times)
-    print(
-        f"[{name}] one trajectory, 600 s at dt 0.02 s (30,000 RK4 steps): median "
-        f"{dt * 1e3:.1f} ms = {600.0 / dt:,.0f}× real time, best {600.0 / best:,.0f}× "
-        f"(status: {h.reason()})"
-    )
+    # the serial kernel a trajectory flies by default, and the parallel batch kernel
+    # (`parallel=True`: its body inlined; a minute or two of compiling on its first use)
+    simulate(model, x0, 1.0, 0.02, parallel=True)
+    for kernel, parallel in (("serial kernel", None), ("parallel kernel", True)):
+        times = []
+        for _ in range(7):  # the median of seven: a shared machine's timings scatter
+            t0 = time.perf_counter()
+            h = simulate(model, x0, 600.0, 0.02, controls=flare, record_every=50, parallel=parallel)
+            times.append(time.perf_counter() - t0)
+        dt, best = sorted(times)[3], min(times)
+        print(
+            f"[{name}] one trajectory, 600 s at dt 0.02 s (30,000 RK4 steps), {kernel}: "
+            f"median {dt * 1e3:.1f} ms = {600.0 / dt:,.0f}× real time, best "
+            f"{600.0 / best:,.0f}× (status: {h.reason()})"
+        )
     rng = np.random.default_rng(1)
     schedules = [
         ControlSchedule(

@@ -399,3 +399,8 @@ def test_the_serial_and_parallel_kernels_fly_the_same(small_model):
     few = simulate(small_model, states[: PARALLEL_FROM - 1], 20.0, dt=0.02, controls=FLARE)
     many = simulate(small_model, states, 20.0, dt=0.02, controls=FLARE)
     np.testing.assert_allclose(few.states, many.states[: PARALLEL_FROM - 1], rtol=1e-10, atol=1e-10)
+    # asked for, one trajectory flies the parallel kernel: its batch's row to the last bit
+    one = simulate(small_model, states[2:3], 20.0, dt=0.02, controls=FLARE, parallel=True)
+    np.testing.assert_array_equal(one.states[0], many.states[2])
+    alone = simulate(small_model, states[2:3], 20.0, dt=0.02, controls=FLARE, parallel=False)
+    np.testing.assert_array_equal(alone.states[0], few.states[2])

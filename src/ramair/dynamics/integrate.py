@@ -119,6 +119,7 @@ def simulate(
     record_every: int = 5,
     controller: Callable[[float, np.ndarray], np.ndarray] | None = None,
     control_period: float = 0.2,
+    parallel: bool | None = None,
 ) -> TimeHistory:
     """Integrate N trajectories of `model` (the 6-DOF or the 9-DOF) from `initial` (N × the
     model's state size, or one state) for `duration` s at step `dt` s.
@@ -127,6 +128,10 @@ def simulate(
     returning (N, 2) left/right deflections (rad), called every `control_period` s with the
     current states (the brakes then hold until the next call). gusts: for all, or one list
     per trajectory. wind: steady profile (default calm). record_every: steps between records.
+    parallel: run the parallel batch kernel (True: its body inlined, a trajectory about 2.5×
+    as fast, but it compiles for a minute or two on its first use) or the serial one (False:
+    it compiles in seconds); default: parallel from PARALLEL_FROM trajectories. The two
+    agree to rounding; the parallel kernel flies each trajectory alike whatever the batch.
     """
     x = np.array(initial, dtype=float, ndmin=2)
     size = model.state_layout.size
@@ -144,13 +149,14 @@ def simulate(
     wind_h = np.asarray(wind.altitude, dtype=float)
     wind_v = np.ascontiguousarray(wind.velocity, dtype=float)
     gust_rows = _gusts(gusts, n)
+    batch = n >= PARALLEL_FROM if parallel is None else bool(parallel)
     status = np.zeros(n, dtype=np.int64)
     stopped = np.full(n, np.nan)
 
     def advance(t0, steps, ctrl_t, ctrl_v, nrec):
         """Run the compiled batch `steps` steps from t0; returns its records (n, nrec, size)."""
         rec = np.full((n, nrec, size), np.nan)
-        (run_serial if n < PARALLEL_FROM else run_batch)(
+        (run_batch if batch else run_serial)(
             x,
             Steps(t0, dt, steps, record_every),
             ModelParams(model.kind, model.params),
