@@ -68,8 +68,34 @@ _IMPORT = re.compile(
 #: one is compiled on its own, and once more for every integer constant it is called with
 #: (numba specialises a call on its literal arguments: `_table(…, 3)`, `normal(seed, 2)`).
 #: `_batch_derivative` is the 6-DOF's derivative as those kernels take it
-#: (`ramair.dynamics.kinds`).
-BATCH_KERNELS = frozenset({"_run_guided", "_run_batch", "open_batch", "_batch_derivative"})
+#: (`ramair.dynamics.kinds`); `_batch_sense`, `_batch_advance` the dynamics models' parts of
+#: a step (`ramair.mission.flight`) and `_reduced_rates` the glider's (`ramair.mission.reduced`),
+#: brought into them by `@overload`s after numba's own inlining has run.
+BATCH_KERNELS = frozenset(
+    {
+        "_run_guided",
+        "_run_batch",
+        "open_batch",
+        "_batch_derivative",
+        "_batch_sense",
+        "_batch_advance",
+        "_reduced_rates",
+    }
+)
+
+
+def renamed(function, name: str):
+    """`function` (a plain Python function) under the name `name`: a batch kernel's copy of
+    a body the serial kernels take as it is (with `name` one of BATCH_KERNELS, numba's cost
+    model inlines what the copy calls)."""
+    import types
+
+    copy = types.FunctionType(
+        function.__code__, function.__globals__, name, function.__defaults__,
+        function.__closure__,
+    )  # fmt: skip
+    copy.__qualname__ = name
+    return copy
 
 
 def into_batch_kernels(expr, caller, callee) -> bool:

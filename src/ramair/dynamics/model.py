@@ -390,7 +390,8 @@ class _Model:
         def vec(a):
             return np.zeros(3) if a is None else np.asarray(a, dtype=float)
 
-        kernel = derivative if self.kind == RIGID else two_body_derivative
+        # by the kind's type, as the kernels choose it (`kinds`): no other model's by default
+        kernel = {Rigid: derivative, TwoBody: two_body_derivative}[type(self.kind)]
         kernel(
             state,
             float(brake_left),

@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit, prange
 from numba.extending import overload
 
-from ramair.compiled import into_batch_kernels, keep_cache_current
+from ramair.compiled import into_batch_kernels, keep_cache_current, renamed
 from ramair.dynamics.eom import FAST, PA, S6
 from ramair.dynamics.kinds import _MODEL as DYNAMICS_KINDS
 from ramair.dynamics.kinds import in_batch, payload_altitude_of
@@ -106,22 +106,38 @@ def _dynamics_start(kind, x, dt, gp, gs, prm, kd, air, tz, scale, seed, gusts, w
     return start
 
 
+def _dynamics_read(kind, control, x, t, dt, gusts, wind_h, wind_v, wv, wg, wr, prm, tables, gp,
+                   gs, cv, air, tz, g, scale, turb_h, turb_p):  # fmt: skip  # pragma: no cover
+    if not control:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    wind_at(t, -x[S6.Z], gusts, wind_h, wind_v, wv, wg, wr)
+    vn, ve, vd = ground_velocity(x)
+    airspeed = np.hypot(vn - wv[0], ve - wv[1])
+    return x[S6.X], x[S6.Y], -x[S6.Z], vn, ve, vd, x[S6.PSI], heading_rate(x), airspeed
+
+
+def _dynamics_step(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables, kd, ksum, tmp,
+                   air, work, tz, g, scale, turb_h, turb_p):  # fmt: skip  # pragma: no cover
+    if scale > 0.0:
+        _turbulence(x, kd, air, dt, tz, turb_h, turb_p, scale, g)
+    step_one(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables, kd, ksum, tmp, air,
+             work)  # fmt: skip
+
+
+# the parallel batch kernels' copies: what they call inlined (numba's parfor passes over
+# step_one's body doubled the batch's speed), where the serial kernels call it
+_batch_sense = renamed(_dynamics_read, "_batch_sense")
+_batch_advance = renamed(_dynamics_step, "_batch_advance")
+
+
 @overload(sense, inline="always")
 def _dynamics_sense(kind, control, x, t, dt, gusts, wind_h, wind_v, wv, wg, wr, prm, tables,
                     gp, gs, cv, air, tz, g, scale, turb_h, turb_p):  # fmt: skip
     if not _dynamics(kind):
         return None
-
-    def read(kind, control, x, t, dt, gusts, wind_h, wind_v, wv, wg, wr, prm, tables, gp, gs,
-             cv, air, tz, g, scale, turb_h, turb_p):  # fmt: skip
-        if not control:
-            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-        wind_at(t, -x[S6.Z], gusts, wind_h, wind_v, wv, wg, wr)
-        vn, ve, vd = ground_velocity(x)
-        airspeed = np.hypot(vn - wv[0], ve - wv[1])
-        return x[S6.X], x[S6.Y], -x[S6.Z], vn, ve, vd, x[S6.PSI], heading_rate(x), airspeed
-
-    return read
+    return _batch_sense if DYNAMICS_KINDS[kind.instance_class] is not kind.instance_class else (
+        _dynamics_read
+    )  # fmt: skip
 
 
 @overload(advance, inline="always")
@@ -129,15 +145,9 @@ def _dynamics_advance(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables
                       tmp, air, work, tz, g, scale, turb_h, turb_p):  # fmt: skip
     if not _dynamics(kind):
         return None
-
-    def step(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables, kd, ksum, tmp, air,
-             work, tz, g, scale, turb_h, turb_p):  # fmt: skip
-        if scale > 0.0:
-            _turbulence(x, kd, air, dt, tz, turb_h, turb_p, scale, g)
-        step_one(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables, kd, ksum, tmp, air,
-                 work)  # fmt: skip
-
-    return step
+    return _batch_advance if DYNAMICS_KINDS[kind.instance_class] is not kind.instance_class else (
+        _dynamics_step
+    )  # fmt: skip
 
 
 @overload(stop, inline="always")

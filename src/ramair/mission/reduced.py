@@ -170,57 +170,60 @@ def _reduced_start(kind, x, dt, gp, gs, prm, kd, air, tz, scale, seed, gusts, wi
     return start
 
 
+def _reduced_rates(kind, control, x, t, dt, gusts, wind_h, wind_v, wv, wg, wr, prm, tables, gp,
+                   gs, cv, air, tz, g, scale, turb_h, turb_p):  # fmt: skip  # pragma: no cover
+    # its name is one of `compiled.BATCH_KERNELS`: the glider flies the batch kernel alone,
+    # and what its step calls (the wind, the turbulence) is inlined into it
+    turn_s, turn_d = tables.turn_brake, tables.turn_deflection
+    wind_at(t, x[H_], gusts, wind_h, wind_v, wv, wg, wr)
+    brake = min(cv[0, 0], cv[0, 1])
+    asym = cv[0, 1] - cv[0, 0]  # + pulls the right side: turns right
+    u, w = _glide(gp, brake)
+    if gs[GS.PHASE] == FLARE:  # the flare's own glide, from its start to touchdown
+        u, w = prm[RP.FLARE_U], prm[RP.FLARE_W]
+    k = prm[RP.SPEED_FACTOR] * np.sqrt(prm[RP.RHO_REF] / _linear(x[H_], tables.rho_altitude,
+                                                                 tables.rho))  # fmt: skip
+    u *= k
+    w *= k * prm[RP.SINK_FACTOR] / prm[RP.SPEED_FACTOR]
+    r = x[R_FAST] + x[R_SLOW]
+    # a turn flies slower over the ground (banked, slipping), and sinks faster: the load
+    # factor's 1/cos^{3/2}φ and the drag of the brake pulled (the turns' beyond it)
+    u *= _bilinear(brake, abs(asym), turn_s, turn_d, tables.turn_speed)
+    w *= (1.0 + (u * r / G0) ** 2) ** 0.75 * _bilinear(
+        brake, abs(asym), turn_s, turn_d, tables.turn_sink
+    )
+    c, sn = np.cos(x[PSI_]), np.sin(x[PSI_])
+    if scale > 0.0:
+        advance_turbulence(tz, dt, np.sqrt(u * u + w * w), x[H_], turb_h, turb_p, scale, g)
+    # energy: the canopy keeps its momentum, so the wind's change along its heading
+    # since the last step (its descent through the shear) changes its airspeed at once;
+    # regaining the glide's airspeed — that one, or the new one after a change of brakes
+    # or density — costs height, ½(V² − V'²)/g (the flare's glide has its own in it)
+    speed = np.sqrt(u * u + w * w)
+    if air[_SPEED] < 0.0:
+        air[_SPEED], air[_AIR_N], air[_AIR_E] = speed, wv[0], wv[1]
+    met = air[_SPEED] - ((wv[0] - air[_AIR_N]) * c + (wv[1] - air[_AIR_E]) * sn)
+    climb = 0.0 if gs[GS.PHASE] == FLARE else (met * met - speed * speed) / (2.0 * G0 * dt)
+    air[_SPEED], air[_AIR_N], air[_AIR_E] = speed, wv[0], wv[1]
+    vn = u * c + wv[0] + g[0] * c - g[1] * sn
+    ve = u * sn + wv[1] + g[0] * sn + g[1] * c
+    vd = w + wv[2] + g[2] - climb
+    air[_VN], air[_VE], air[_VD] = vn, ve, vd
+    # the steady turn at these brakes (the step's turn, whatever the control period sets)
+    air[_STEADY] = np.sign(asym) * _bilinear(
+        brake, abs(asym), turn_s, turn_d, tables.turn_rate
+    ) * k  # fmt: skip
+    # §8.3's boundary on the turn in the air: u the airspeed
+    return x[N_], x[E_], x[H_], vn, ve, vd, x[PSI_], r, u
+
+
 @overload(sense, inline="always")
 def _reduced_sense(kind, control, x, t, dt, gusts, wind_h, wind_v, wv, wg, wr, prm, tables, gp,
                    gs, cv, air, tz, g, scale, turb_h, turb_p):  # fmt: skip
     if not _reduced(kind):
         return None
 
-    def rates(kind, control, x, t, dt, gusts, wind_h, wind_v, wv, wg, wr, prm, tables, gp, gs,
-              cv, air, tz, g, scale, turb_h, turb_p):  # fmt: skip
-        turn_s, turn_d = tables.turn_brake, tables.turn_deflection
-        wind_at(t, x[H_], gusts, wind_h, wind_v, wv, wg, wr)
-        brake = min(cv[0, 0], cv[0, 1])
-        asym = cv[0, 1] - cv[0, 0]  # + pulls the right side: turns right
-        u, w = _glide(gp, brake)
-        if gs[GS.PHASE] == FLARE:  # the flare's own glide, from its start to touchdown
-            u, w = prm[RP.FLARE_U], prm[RP.FLARE_W]
-        k = prm[RP.SPEED_FACTOR] * np.sqrt(prm[RP.RHO_REF] / _linear(x[H_], tables.rho_altitude,
-                                                                     tables.rho))  # fmt: skip
-        u *= k
-        w *= k * prm[RP.SINK_FACTOR] / prm[RP.SPEED_FACTOR]
-        r = x[R_FAST] + x[R_SLOW]
-        # a turn flies slower over the ground (banked, slipping), and sinks faster: the load
-        # factor's 1/cos^{3/2}φ and the drag of the brake pulled (the turns' beyond it)
-        u *= _bilinear(brake, abs(asym), turn_s, turn_d, tables.turn_speed)
-        w *= (1.0 + (u * r / G0) ** 2) ** 0.75 * _bilinear(
-            brake, abs(asym), turn_s, turn_d, tables.turn_sink
-        )
-        c, sn = np.cos(x[PSI_]), np.sin(x[PSI_])
-        if scale > 0.0:
-            advance_turbulence(tz, dt, np.sqrt(u * u + w * w), x[H_], turb_h, turb_p, scale, g)
-        # energy: the canopy keeps its momentum, so the wind's change along its heading
-        # since the last step (its descent through the shear) changes its airspeed at once;
-        # regaining the glide's airspeed — that one, or the new one after a change of brakes
-        # or density — costs height, ½(V² − V'²)/g (the flare's glide has its own in it)
-        speed = np.sqrt(u * u + w * w)
-        if air[_SPEED] < 0.0:
-            air[_SPEED], air[_AIR_N], air[_AIR_E] = speed, wv[0], wv[1]
-        met = air[_SPEED] - ((wv[0] - air[_AIR_N]) * c + (wv[1] - air[_AIR_E]) * sn)
-        climb = 0.0 if gs[GS.PHASE] == FLARE else (met * met - speed * speed) / (2.0 * G0 * dt)
-        air[_SPEED], air[_AIR_N], air[_AIR_E] = speed, wv[0], wv[1]
-        vn = u * c + wv[0] + g[0] * c - g[1] * sn
-        ve = u * sn + wv[1] + g[0] * sn + g[1] * c
-        vd = w + wv[2] + g[2] - climb
-        air[_VN], air[_VE], air[_VD] = vn, ve, vd
-        # the steady turn at these brakes (the step's turn, whatever the control period sets)
-        air[_STEADY] = np.sign(asym) * _bilinear(
-            brake, abs(asym), turn_s, turn_d, tables.turn_rate
-        ) * k  # fmt: skip
-        # §8.3's boundary on the turn in the air: u the airspeed
-        return x[N_], x[E_], x[H_], vn, ve, vd, x[PSI_], r, u
-
-    return rates
+    return _reduced_rates
 
 
 @overload(advance, inline="always")
