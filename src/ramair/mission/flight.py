@@ -124,6 +124,14 @@ def _dynamics_step(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables, k
              work)  # fmt: skip
 
 
+def _step_part(kind, serial, batch):
+    """A dynamics model's part of a step for numba type `kind`: `serial`, or its copy `batch`
+    for a parallel batch kernel's kind (`kinds.in_batch`); None for another plant's kind."""
+    if not _dynamics(kind):
+        return None
+    return batch if DYNAMICS_KINDS[kind.instance_class] is not kind.instance_class else serial
+
+
 # the parallel batch kernels' copies: what they call inlined (numba's parfor passes over
 # step_one's body doubled the batch's speed), where the serial kernels call it
 _batch_sense = renamed(_dynamics_read, "_batch_sense")
@@ -133,21 +141,13 @@ _batch_advance = renamed(_dynamics_step, "_batch_advance")
 @overload(sense, inline="always")
 def _dynamics_sense(kind, control, x, t, dt, gusts, wind_h, wind_v, wv, wg, wr, prm, tables,
                     gp, gs, cv, air, tz, g, scale, turb_h, turb_p):  # fmt: skip
-    if not _dynamics(kind):
-        return None
-    return _batch_sense if DYNAMICS_KINDS[kind.instance_class] is not kind.instance_class else (
-        _dynamics_read
-    )  # fmt: skip
+    return _step_part(kind, _dynamics_read, _batch_sense)
 
 
 @overload(advance, inline="always")
 def _dynamics_advance(kind, x, t, dt, ct, cv, gusts, wind_h, wind_v, prm, tables, kd, ksum,
                       tmp, air, work, tz, g, scale, turb_h, turb_p):  # fmt: skip
-    if not _dynamics(kind):
-        return None
-    return _batch_advance if DYNAMICS_KINDS[kind.instance_class] is not kind.instance_class else (
-        _dynamics_step
-    )  # fmt: skip
+    return _step_part(kind, _dynamics_step, _batch_advance)
 
 
 @overload(stop, inline="always")
